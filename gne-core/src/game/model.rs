@@ -1,0 +1,181 @@
+//! The description of a game that generated code (or a hand-written model)
+//! provides: players, their primal variables and bounds, and the elements
+//! (cost terms and constraints) with the variables each one touches.
+//!
+//! The game layer turns a [`Game`] into a KKT system (a mixed
+//! complementarity problem) with the shared-multiplier weights of the
+//! non-normalized formulation; the model itself knows nothing of multipliers.
+//!
+//! Conventions:
+//! - The primal vector `x` concatenates every player's variables; player `i`
+//!   owns the contiguous range [`PlayerLayout::vars`].
+//! - Equality elements mean `h(x) = 0`; inequality and shared elements mean
+//!   `g(x) <= 0` (a user's `a >= b` arrives as `b - a <= 0`).
+//! - Simple bounds `lower <= x <= upper` are not elements: they are box
+//!   bounds of the MCP and carry no explicit multiplier.
+
+use std::ops::Range;
+
+use crate::element::{DerivativeOrder, ElementOutput, NonFiniteElement};
+
+/// What an element means in the game.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+pub enum ElementKind {
+    /// A term of player `player`'s cost (a scalar element; terms add up).
+    Cost {
+        /// Index of the player who minimises this term.
+        player: usize,
+    },
+    /// Private equality constraints `h(x) = 0` of player `player`, one per output.
+    Equality {
+        /// Index of the player that holds the constraint.
+        player: usize,
+    },
+    /// Private inequality constraints `g(x) <= 0` of player `player`, one per output.
+    Inequality {
+        /// Index of the player that holds the constraint.
+        player: usize,
+    },
+    /// Shared inequality constraints `s(x) <= 0`, one per output, held by every
+    /// player whose variables the element touches.
+    Shared,
+}
+
+/// One element of a game: which kind, which variables, how many outputs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ElementSpec<K> {
+    /// What the element means.
+    pub kind: ElementKind,
+    /// The generated code's key for evaluating this element (which template,
+    /// which stage).
+    pub key: K,
+    /// Global primal indices of the variables the element touches, in the
+    /// order its function expects them. No duplicates.
+    pub vars: Vec<usize>,
+    /// Number of outputs (constraints) of the element; `1` for a cost term.
+    pub outputs: usize,
+    /// A name for messages, such as `car1.dynamics[k=3]`.
+    pub label: String,
+}
+
+/// The contiguous block of primal variables of one player.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct PlayerLayout {
+    /// The player's name as written in the game.
+    pub name: String,
+    /// Indices of the player's primal variables in `x`.
+    pub vars: Range<usize>,
+}
+
+/// A named decision variable of a player: a scalar, a vector, or a vector per
+/// stage of a horizon. Stored stage-major: component `j` at stage `k` sits at
+/// `offset + (k - first_stage) * dim + j`.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct VariableBlock {
+    /// Index of the player who decides this variable.
+    pub player: usize,
+    /// The variable's name as written in the game (`x`, `u`, `v`).
+    pub name: String,
+    /// Index of the first entry in `x`.
+    pub offset: usize,
+    /// Components per stage (`1` for a scalar).
+    pub dim: usize,
+    /// The stages that are decision variables, e.g. `1..11` for states
+    /// `x_1 .. x_10` whose `x_0` is a parameter; `0..1` for an unstaged variable.
+    pub stages: Range<usize>,
+}
+
+impl VariableBlock {
+    /// Number of entries of the block in `x`.
+    pub fn len(&self) -> usize {
+        self.dim * self.stages.len()
+    }
+
+    /// Whether the block has no entries.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Index in `x` of component `j` at stage `k`, if the block has it.
+    pub fn index(&self, k: usize, j: usize) -> Option<usize> {
+        (self.stages.contains(&k) && j < self.dim)
+            .then(|| self.offset + (k - self.stages.start) * self.dim + j)
+    }
+}
+
+/// Everything the game layer needs to know about a game instance, computed
+/// once from its parameters (sizes may depend on runtime parameters such as
+/// the horizon).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GameStructure<K> {
+    /// The players, in order; their variable ranges tile `0..num_vars`.
+    pub players: Vec<PlayerLayout>,
+    /// The named variable blocks of all players.
+    pub blocks: Vec<VariableBlock>,
+    /// Lower bounds of the primal variables (`-inf` for none).
+    pub lower: Vec<f64>,
+    /// Upper bounds of the primal variables (`+inf` for none).
+    pub upper: Vec<f64>,
+    /// Cost terms and constraints.
+    pub elements: Vec<ElementSpec<K>>,
+}
+
+impl<K> GameStructure<K> {
+    /// Number of primal variables.
+    pub fn num_vars(&self) -> usize {
+        self.lower.len()
+    }
+
+    /// The player who owns primal variable `v`.
+    pub fn owner(&self, v: usize) -> Option<usize> {
+        self.players.iter().position(|p| p.vars.contains(&v))
+    }
+
+    /// The block named `name` of the player named `player`.
+    pub fn block(&self, player: &str, name: &str) -> Option<&VariableBlock> {
+        let p = self.players.iter().position(|p| p.name == player)?;
+        self.blocks.iter().find(|b| b.player == p && b.name == name)
+    }
+
+    /// Number of shared constraints (the sum of the outputs of shared elements),
+    /// i.e. the length of the fictitious multiplier `sigma`.
+    pub fn num_shared(&self) -> usize {
+        self.elements
+            .iter()
+            .filter(|e| e.kind == ElementKind::Shared)
+            .map(|e| e.outputs)
+            .sum()
+    }
+}
+
+/// A game: its structure and the evaluation of its elements.
+///
+/// Implemented by the code that `game!` generates; it can also be written by
+/// hand. Parameters (initial states, limits, weights, tracks) live in the
+/// implementing value, so changing one needs no recompilation.
+pub trait Game {
+    /// The key that identifies an element to [`Game::eval_element`]
+    /// (generated code uses an enum of templates with their stage indices).
+    type Key: Clone + std::fmt::Debug;
+
+    /// The game's players, variables, bounds and elements for the current
+    /// parameters.
+    ///
+    /// # Errors
+    /// [`crate::game::GameError`] when a parameter makes the game ill-posed
+    /// (a NaN bound, a lower bound above the upper bound, a zero horizon).
+    fn structure(&self) -> Result<GameStructure<Self::Key>, crate::game::GameError>;
+
+    /// Evaluates element `key` at `x_local`, the values of the element's
+    /// variables in [`ElementSpec::vars`] order, to the requested order.
+    ///
+    /// # Errors
+    /// [`NonFiniteElement`] when a value or derivative is not finite.
+    fn eval_element(
+        &self,
+        key: &Self::Key,
+        x_local: &[f64],
+        order: DerivativeOrder,
+        out: &mut ElementOutput,
+    ) -> Result<(), NonFiniteElement>;
+}

@@ -1,0 +1,17 @@
+//! # gne-core
+//!
+//! Generalized Nash equilibria of games with shared constraints, normalized
+//! and non-normalized.
+//!
+//! - [`element`]: cost terms and constraints as small vector functions,
+//!   differentiated with forward-mode dual numbers.
+//! - [`game`]: the game model, its KKT system with shared-multiplier weights,
+//!   equilibria and certificates.
+//! - [`mcp`]: mixed complementarity problems: bounds, `F`, sparse Jacobian.
+#![warn(missing_docs)]
+
+pub mod element;
+pub mod game;
+pub mod mcp;
+
+pub use num_dual;
