@@ -8,10 +8,12 @@
 //! - [`game`]: the game model, its KKT system with shared-multiplier weights,
 //!   equilibria and certificates.
 //! - [`mcp`]: mixed complementarity problems: bounds, `F`, sparse Jacobian.
+//! - [`solver`]: a sparse semismooth Newton method for MCPs.
 #![warn(missing_docs)]
 
 pub mod element;
 pub mod game;
 pub mod mcp;
+pub mod solver;
 
 pub use num_dual;

@@ -1,1 +1,12 @@
-//! gne-examples
+//! # gne-examples
+//!
+//! The paper's games and everything around them: tracks, the kinematic
+//! bicycle, the racing game, closed-loop races, the Monte Carlo study and
+//! plots. The `gne` binary exposes them on the command line.
+
+pub mod bicycle;
+pub mod plot;
+pub mod sim;
+pub mod stats;
+pub mod study;
+pub mod track;

@@ -1,0 +1,1 @@
+//! bicycle (in progress).
