@@ -1,0 +1,351 @@
+//! The Fischer-Burmeister reformulation `Phi(z) = 0` of an MCP, by bound
+//! type, and an element `H = diag(alpha) + diag(beta) J` of its generalized
+//! Jacobian.
+//!
+//! Internally the solver works with the *positive* convention
+//! `fb(a, b) = a + b - sqrt(a^2 + b^2) = -phi(a, b)`, i.e. it stores `-Phi`.
+//! The merit `|Phi|^2 / 2` and the Newton step `H d = -Phi` are unchanged by
+//! the sign, but with this convention `alpha, beta >= 0` for every row, so
+//! the proximal term `H + mu I` regularises in the right direction (for a
+//! `P0` Jacobian, `diag(alpha) + mu I + diag(beta) J` is nonsingular).
+//!
+//! Rows by bound type (with `fb` as above; `F` is `F(z)`):
+//! - free: `F`
+//! - lower only: `fb(z - l, F)`
+//! - upper only: `-fb(u - z, -F)`
+//! - both: `fb(z - l, -fb(u - z, -F))`
+//! - fixed: `z - l`
+
+use crate::mcp::JacobianPattern;
+
+/// The bound type of one variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum BoundKind {
+    Free,
+    Lower,
+    Upper,
+    Both,
+    Fixed,
+}
+
+impl BoundKind {
+    /// Classifies finite / infinite bounds (already validated: `l <= u`).
+    pub(crate) fn of(lower: f64, upper: f64) -> Self {
+        match (lower.is_finite(), upper.is_finite()) {
+            (false, false) => BoundKind::Free,
+            (true, false) => BoundKind::Lower,
+            (false, true) => BoundKind::Upper,
+            (true, true) if lower == upper => BoundKind::Fixed,
+            (true, true) => BoundKind::Both,
+        }
+    }
+}
+
+/// The (penalized) Fischer-Burmeister function in the positive convention:
+/// `lambda (a + b - sqrt(a^2 + b^2)) + (1 - lambda) max(a, 0) max(b, 0)`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct NcpFunction {
+    pub(crate) lambda: f64,
+}
+
+impl NcpFunction {
+    /// The value, computed without cancellation: for `a + b > 0`,
+    /// `a + b - r = 2ab / (a + b + r)`.
+    #[inline]
+    pub(crate) fn value(self, a: f64, b: f64) -> f64 {
+        let r = a.hypot(b);
+        let s = a + b;
+        let fb = if s > 0.0 {
+            2.0 * a * b / (s + r)
+        } else {
+            s - r
+        };
+        if self.lambda == 1.0 {
+            fb
+        } else {
+            self.lambda * fb + (1.0 - self.lambda) * a.max(0.0) * b.max(0.0)
+        }
+    }
+
+    /// Partial derivatives `(d/da, d/db)`, both in `[0, 2]` (plus the
+    /// penalty's nonnegative part); `None` at the kink `a = b = 0`.
+    #[inline]
+    pub(crate) fn partials(self, a: f64, b: f64) -> Option<(f64, f64)> {
+        let r = a.hypot(b);
+        if r == 0.0 {
+            return None;
+        }
+        let (mut pa, mut pb) = (1.0 - a / r, 1.0 - b / r);
+        if self.lambda != 1.0 {
+            let penalty = 1.0 - self.lambda;
+            pa = self.lambda * pa + if a > 0.0 { penalty * b.max(0.0) } else { 0.0 };
+            pb = self.lambda * pb + if b > 0.0 { penalty * a.max(0.0) } else { 0.0 };
+        }
+        Some((pa, pb))
+    }
+
+    /// The limit of the partials at `(0, 0)` approached along `(da, db)`
+    /// (the penalty's gradient vanishes there). A zero direction gives the
+    /// symmetric element `1 - 1/sqrt(2)`.
+    #[inline]
+    pub(crate) fn directional_partials(self, da: f64, db: f64) -> (f64, f64) {
+        let s = da.hypot(db);
+        let (pa, pb) = if s > 0.0 && s.is_finite() {
+            (1.0 - da / s, 1.0 - db / s)
+        } else {
+            let c = 1.0 - std::f64::consts::FRAC_1_SQRT_2;
+            (c, c)
+        };
+        (self.lambda * pa, self.lambda * pb)
+    }
+}
+
+/// Bounds and bound types of the problem being solved, copied once per solve.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Bounds {
+    pub(crate) lower: Vec<f64>,
+    pub(crate) upper: Vec<f64>,
+    pub(crate) kinds: Vec<BoundKind>,
+}
+
+impl Bounds {
+    pub(crate) fn with_dim(n: usize) -> Self {
+        Self {
+            lower: vec![0.0; n],
+            upper: vec![0.0; n],
+            kinds: vec![BoundKind::Free; n],
+        }
+    }
+
+    pub(crate) fn set(&mut self, lower: &[f64], upper: &[f64]) {
+        self.lower.copy_from_slice(lower);
+        self.upper.copy_from_slice(upper);
+        for ((k, &l), &u) in self.kinds.iter_mut().zip(lower).zip(upper) {
+            *k = BoundKind::of(l, u);
+        }
+    }
+
+    /// Projects `z` onto the box.
+    pub(crate) fn project(&self, z: &mut [f64]) {
+        for ((zi, &l), &u) in z.iter_mut().zip(&self.lower).zip(&self.upper) {
+            *zi = zi.max(l).min(u);
+        }
+    }
+}
+
+/// Writes `Phi(z)` (positive convention) into `phi`; returns the merit
+/// `|Phi|^2 / 2` (non-finite if `f` is).
+pub(crate) fn evaluate_phi(
+    ncp: NcpFunction,
+    bounds: &Bounds,
+    z: &[f64],
+    f: &[f64],
+    phi: &mut [f64],
+) -> f64 {
+    let mut sum = 0.0;
+    for i in 0..z.len() {
+        let (l, u) = (bounds.lower[i], bounds.upper[i]);
+        let v = match bounds.kinds[i] {
+            BoundKind::Free => f[i],
+            BoundKind::Lower => ncp.value(z[i] - l, f[i]),
+            BoundKind::Upper => -ncp.value(u - z[i], -f[i]),
+            BoundKind::Both => ncp.value(z[i] - l, -ncp.value(u - z[i], -f[i])),
+            BoundKind::Fixed => z[i] - l,
+        };
+        phi[i] = v;
+        sum += v * v;
+    }
+    0.5 * sum
+}
+
+/// Scratch for the degenerate rows of [`row_scalings`].
+#[derive(Debug, Clone)]
+pub(crate) struct DegenerateScratch {
+    /// The direction `e` of De Luca, Facchinei and Kanzow: `+1` where `z` sits
+    /// on its lower bound with `F = 0`, `-1` on the upper bound, else 0.
+    direction: Vec<f64>,
+    /// `J e`.
+    jac_direction: Vec<f64>,
+}
+
+impl DegenerateScratch {
+    pub(crate) fn with_dim(n: usize) -> Self {
+        Self {
+            direction: vec![0.0; n],
+            jac_direction: vec![0.0; n],
+        }
+    }
+}
+
+/// Fills `alpha`, `beta` with `H = diag(alpha) + diag(beta) J`, an element of
+/// the generalized Jacobian of `Phi` at `z`.
+///
+/// At a kink (`z` on a bound with `F = 0`) the row is the limit of the
+/// Jacobian along `z + t e` (De Luca, Facchinei, Kanzow 1996), with `e` the
+/// same direction for every kink, so `H` is well defined there. `Phi` is 0
+/// in those rows, so `H' Phi` is the exact gradient of the merit whatever
+/// element is chosen.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn row_scalings(
+    ncp: NcpFunction,
+    bounds: &Bounds,
+    z: &[f64],
+    f: &[f64],
+    pattern: &JacobianPattern,
+    jac: &[f64],
+    alpha: &mut [f64],
+    beta: &mut [f64],
+    scratch: &mut DegenerateScratch,
+) {
+    let n = z.len();
+    let mut any_kink = false;
+    for i in 0..n {
+        let (l, u) = (bounds.lower[i], bounds.upper[i]);
+        let mut e = 0.0;
+        let (a, b) = match bounds.kinds[i] {
+            BoundKind::Free => (0.0, 1.0),
+            BoundKind::Fixed => (1.0, 0.0),
+            BoundKind::Lower => ncp.partials(z[i] - l, f[i]).unwrap_or_else(|| {
+                e = 1.0;
+                (0.0, 0.0)
+            }),
+            // d/dz of -fb(u - z, -F) = fb_a + fb_b J.
+            BoundKind::Upper => ncp.partials(u - z[i], -f[i]).unwrap_or_else(|| {
+                e = -1.0;
+                (0.0, 0.0)
+            }),
+            BoundKind::Both => {
+                let (a_in, b_in) = (u - z[i], -f[i]);
+                match ncp.partials(a_in, b_in) {
+                    None => {
+                        e = -1.0;
+                        (0.0, 0.0)
+                    }
+                    Some((pa, pb)) => {
+                        let c = -ncp.value(a_in, b_in);
+                        match ncp.partials(z[i] - l, c) {
+                            // d/dz of fb(z - l, c), dc = pa dz + pb dF.
+                            Some((qa, qc)) => (qa + qc * pa, qc * pb),
+                            None => {
+                                e = 1.0;
+                                (0.0, 0.0)
+                            }
+                        }
+                    }
+                }
+            }
+        };
+        alpha[i] = a;
+        beta[i] = b;
+        scratch.direction[i] = e;
+        any_kink |= e != 0.0;
+    }
+    if !any_kink {
+        return;
+    }
+
+    // J e, column by column over the kinks only.
+    let je = &mut scratch.jac_direction;
+    je.fill(0.0);
+    let (col_ptrs, rows) = (pattern.col_ptrs(), pattern.row_indices());
+    for j in 0..n {
+        let e = scratch.direction[j];
+        if e != 0.0 {
+            for k in col_ptrs[j]..col_ptrs[j + 1] {
+                je[rows[k]] += e * jac[k];
+            }
+        }
+    }
+    for i in 0..n {
+        let e = scratch.direction[i];
+        if e == 0.0 {
+            continue;
+        }
+        let (l, u) = (bounds.lower[i], bounds.upper[i]);
+        let t = je[i];
+        let (a, b) = match bounds.kinds[i] {
+            // a = z - l moves by e = 1, b = F by t.
+            BoundKind::Lower => ncp.directional_partials(1.0, t),
+            // a = u - z moves by -e = 1, b = -F by -t.
+            BoundKind::Upper => ncp.directional_partials(1.0, -t),
+            BoundKind::Both if e < 0.0 => {
+                // Inner kink at z = u, F = 0; outer at (u - l, 0) is smooth.
+                let (pa, pb) = ncp.directional_partials(1.0, -t);
+                let c = -ncp.value(u - z[i], -f[i]);
+                let (qa, qc) = ncp.partials(z[i] - l, c).unwrap_or((0.0, 1.0));
+                (qa + qc * pa, qc * pb)
+            }
+            BoundKind::Both => {
+                // Outer kink at z = l, c = 0; the inner part is smooth.
+                let (pa, pb) = ncp.partials(u - z[i], -f[i]).unwrap_or((0.0, 1.0));
+                let dc = pa + pb * t;
+                let (qa, qc) = ncp.directional_partials(1.0, dc);
+                (qa + qc * pa, qc * pb)
+            }
+            BoundKind::Free | BoundKind::Fixed => (alpha[i], beta[i]),
+        };
+        alpha[i] = a;
+        beta[i] = b;
+    }
+}
+
+/// `g = H' Phi` with `H = diag(alpha) + diag(beta) J`: the gradient of the
+/// merit. Column `j` of `J` gives `g_j`, so no transpose is needed.
+pub(crate) fn merit_gradient(
+    pattern: &JacobianPattern,
+    jac: &[f64],
+    alpha: &[f64],
+    beta: &[f64],
+    phi: &[f64],
+    g: &mut [f64],
+) {
+    let (col_ptrs, rows) = (pattern.col_ptrs(), pattern.row_indices());
+    for j in 0..g.len() {
+        let mut s = alpha[j] * phi[j];
+        for k in col_ptrs[j]..col_ptrs[j + 1] {
+            let i = rows[k];
+            s += jac[k] * beta[i] * phi[i];
+        }
+        g[j] = s;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const FB: NcpFunction = NcpFunction { lambda: 1.0 };
+
+    #[test]
+    fn value_is_zero_exactly_on_complementary_pairs() {
+        for &(a, b) in &[(0.0, 3.0), (2.0, 0.0), (0.0, 0.0)] {
+            assert_eq!(FB.value(a, b), 0.0);
+        }
+        assert!(FB.value(1.0, 1.0) > 0.0);
+        assert!(FB.value(-1.0, 2.0) < 0.0);
+        assert!(FB.value(2.0, -1.0) < 0.0);
+    }
+
+    #[test]
+    fn stable_form_keeps_relative_accuracy_for_large_arguments() {
+        // a + b - sqrt(a^2 + b^2) for a = 1e8, b = 1e-8 is b (1 - O(1e-16));
+        // the naive formula rounds it to 0.
+        let v = FB.value(1e8, 1e-8);
+        assert!((v - 1e-8).abs() < 1e-20, "{v}");
+    }
+
+    #[test]
+    fn partials_match_finite_differences() {
+        for lambda in [1.0, 0.9] {
+            let ncp = NcpFunction { lambda };
+            for &(a, b) in &[(0.3, -1.2), (2.0, 0.5), (-0.7, -0.1), (1e-3, 4.0)] {
+                let (pa, pb) = ncp.partials(a, b).unwrap();
+                let h = 1e-6;
+                let fa = (ncp.value(a + h, b) - ncp.value(a - h, b)) / (2.0 * h);
+                let fb = (ncp.value(a, b + h) - ncp.value(a, b - h)) / (2.0 * h);
+                assert!((pa - fa).abs() < 1e-7 && (pb - fb).abs() < 1e-7, "{a} {b}");
+            }
+        }
+        assert!(FB.partials(0.0, 0.0).is_none());
+    }
+}

@@ -1,0 +1,504 @@
+//! The semismooth Newton iteration with line search, regularisation and the
+//! gradient fallback.
+
+use std::time::Instant;
+
+use super::fischer::{self, Bounds, DegenerateScratch, NcpFunction};
+use super::linear::NewtonMatrix;
+use super::{IterationRecord, SolveReport, SolveStatus, SolverError, SolverSettings, StepKind};
+use crate::mcp::{JacobianPattern, Mcp, natural_residual, validate_bounds};
+
+/// A semismooth Newton solver for MCPs with one fixed Jacobian pattern.
+///
+/// Building it runs the sparse LU symbolic analysis of `H = D_a + D_b J`
+/// (pattern of `J` plus the diagonal) once and preallocates every vector, so
+/// that [`Solver::solve`] does not allocate inside its iterations. Reuse one
+/// solver for every problem with the same pattern (warm starts, parameter
+/// sweeps, receding-horizon loops).
+///
+/// ```
+/// use gne_core::mcp::{ClosureMcp, JacobianPattern};
+/// use gne_core::solver::{Solver, SolverSettings};
+/// // LCP: F(z) = M z + q on z >= 0, M = [[2, 1], [1, 2]], q = [-1, 1].
+/// // Solution: z = (0.5, 0), F = (0, 1.5).
+/// let mut problem = ClosureMcp::new(
+///     vec![0.0, 0.0],
+///     vec![f64::INFINITY; 2],
+///     JacobianPattern::dense(2),
+///     |z: &[f64], f: &mut [f64]| {
+///         f[0] = 2.0 * z[0] + z[1] - 1.0;
+///         f[1] = z[0] + 2.0 * z[1] + 1.0;
+///     },
+///     |_z: &[f64], jac: &mut [f64]| jac.copy_from_slice(&[2.0, 1.0, 1.0, 2.0]),
+/// )
+/// .unwrap();
+/// let mut solver = Solver::new(&JacobianPattern::dense(2), SolverSettings::default()).unwrap();
+/// let report = solver.solve(&mut problem, &[1.0, 1.0]).unwrap();
+/// assert!(report.is_solved());
+/// assert!((report.z[0] - 0.5).abs() < 1e-8 && report.z[1].abs() < 1e-8);
+/// ```
+#[derive(Debug)]
+pub struct Solver {
+    settings: SolverSettings,
+    pattern: JacobianPattern,
+    matrix: NewtonMatrix,
+    work: Workspace,
+}
+
+/// Every vector an iteration needs, allocated once.
+#[derive(Debug)]
+struct Workspace {
+    bounds: Bounds,
+    z: Vec<f64>,
+    f: Vec<f64>,
+    jac: Vec<f64>,
+    phi: Vec<f64>,
+    alpha: Vec<f64>,
+    beta: Vec<f64>,
+    gradient: Vec<f64>,
+    direction: Vec<f64>,
+    z_trial: Vec<f64>,
+    f_trial: Vec<f64>,
+    phi_trial: Vec<f64>,
+    kinks: DegenerateScratch,
+    merit_history: Vec<f64>,
+}
+
+impl Workspace {
+    fn new(n: usize, nnz: usize) -> Self {
+        Self {
+            bounds: Bounds::with_dim(n),
+            z: vec![0.0; n],
+            f: vec![0.0; n],
+            jac: vec![0.0; nnz],
+            phi: vec![0.0; n],
+            alpha: vec![0.0; n],
+            beta: vec![0.0; n],
+            gradient: vec![0.0; n],
+            direction: vec![0.0; n],
+            z_trial: vec![0.0; n],
+            f_trial: vec![0.0; n],
+            phi_trial: vec![0.0; n],
+            kinks: DegenerateScratch::with_dim(n),
+            merit_history: Vec::new(),
+        }
+    }
+}
+
+/// Counters of one solve.
+#[derive(Debug, Default)]
+struct Counts {
+    iterations: usize,
+    residuals: usize,
+    jacobians: usize,
+    factorizations: usize,
+}
+
+/// The result of one line search.
+enum LineSearch {
+    /// Accepted step length, trials used, and whether the Jacobian was
+    /// evaluated at the accepted point.
+    Accepted {
+        step: f64,
+        trials: usize,
+        merit: f64,
+        jacobian_done: bool,
+    },
+    /// No acceptable step; `all_non_finite` if every trial point gave NaN/inf.
+    Failed { all_non_finite: bool },
+}
+
+fn all_finite(x: &[f64]) -> bool {
+    x.iter().all(|v| v.is_finite())
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn norm2(a: &[f64]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+impl Solver {
+    /// Builds a solver for problems with this Jacobian pattern.
+    ///
+    /// # Errors
+    /// [`SolverError::InvalidSettings`] for out-of-range settings,
+    /// [`SolverError::SymbolicAnalysis`] if faer's symbolic LU fails.
+    pub fn new(pattern: &JacobianPattern, settings: SolverSettings) -> Result<Self, SolverError> {
+        settings.validate()?;
+        let matrix = NewtonMatrix::new(pattern)?;
+        let mut work = Workspace::new(pattern.dim(), pattern.nnz());
+        work.merit_history.reserve(settings.nonmonotone_memory);
+        Ok(Self {
+            settings,
+            pattern: pattern.clone(),
+            matrix,
+            work,
+        })
+    }
+
+    /// The settings used by the next solve.
+    pub fn settings(&self) -> &SolverSettings {
+        &self.settings
+    }
+
+    /// Mutable access to the settings (validated at the start of each solve).
+    pub fn settings_mut(&mut self) -> &mut SolverSettings {
+        &mut self.settings
+    }
+
+    /// The Jacobian pattern this solver was built for.
+    pub fn pattern(&self) -> &JacobianPattern {
+        &self.pattern
+    }
+
+    /// Structural nonzeros of the Newton matrix (the Jacobian's plus any
+    /// missing diagonal entries).
+    pub fn newton_matrix_nnz(&self) -> usize {
+        self.matrix.nnz()
+    }
+
+    /// Solves the MCP from the warm start `z0`.
+    ///
+    /// `z0` is first projected onto the bounds (`z0_i` is replaced by
+    /// `min(max(z0_i, l_i), u_i)`); any finite point is a valid start. Later
+    /// iterates may leave the box (the Fischer-Burmeister reformulation is
+    /// defined everywhere), but a `Solved` iterate is within `tolerance` of it.
+    ///
+    /// Numerical trouble (non-finite `F`, a stalled line search, limits) is
+    /// reported in [`SolveReport::status`], never as a panic.
+    ///
+    /// # Errors
+    /// A wrong-length or non-finite `z0`, a problem whose dimension or
+    /// pattern differs from the solver's, malformed bounds, or invalid settings.
+    pub fn solve<P: Mcp + ?Sized>(
+        &mut self,
+        problem: &mut P,
+        z0: &[f64],
+    ) -> Result<SolveReport, SolverError> {
+        let start = Instant::now();
+        self.check_problem(problem, z0)?;
+        let settings = self.settings.clone();
+        let ncp = NcpFunction {
+            lambda: settings.reformulation.lambda(),
+        };
+        let n = self.pattern.dim();
+        let w = &mut self.work;
+        w.bounds.set(problem.lower(), problem.upper());
+        w.z.copy_from_slice(z0);
+        w.bounds.project(&mut w.z);
+        w.merit_history.clear();
+        w.merit_history.reserve(settings.nonmonotone_memory);
+
+        let mut counts = Counts::default();
+        let mut log = Vec::new();
+        if settings.record_log {
+            log.reserve(settings.max_iterations.min(1000) + 1);
+        }
+
+        problem.residual_and_jacobian(&w.z, &mut w.f, &mut w.jac);
+        counts.residuals += 1;
+        counts.jacobians += 1;
+        let mut merit = fischer::evaluate_phi(ncp, &w.bounds, &w.z, &w.f, &mut w.phi);
+        let mut residual = natural_residual(&w.bounds.lower, &w.bounds.upper, &w.z, &w.f);
+        let mut jacobian_ok = all_finite(&w.jac);
+        if settings.record_log {
+            log.push(IterationRecord {
+                iteration: 0,
+                merit,
+                residual,
+                step_length: 0.0,
+                regularization: 0.0,
+                step: StepKind::Start,
+                line_search_trials: 0,
+            });
+        }
+
+        let mut mu = 0.0f64;
+        let mut last_step_full_newton = false;
+        let status = loop {
+            if !merit.is_finite() || !jacobian_ok {
+                break SolveStatus::NonFiniteEvaluation;
+            }
+            if residual <= settings.tolerance {
+                break SolveStatus::Solved;
+            }
+            if counts.iterations >= settings.max_iterations {
+                break SolveStatus::IterationLimit;
+            }
+            if settings
+                .time_limit
+                .is_some_and(|limit| start.elapsed() >= limit)
+            {
+                break SolveStatus::TimeLimit;
+            }
+            push_merit(&mut w.merit_history, merit, settings.nonmonotone_memory);
+            let reference = w.merit_history.iter().copied().fold(merit, f64::max);
+
+            fischer::row_scalings(
+                ncp,
+                &w.bounds,
+                &w.z,
+                &w.f,
+                &self.pattern,
+                &w.jac,
+                &mut w.alpha,
+                &mut w.beta,
+                &mut w.kinks,
+            );
+            fischer::merit_gradient(
+                &self.pattern,
+                &w.jac,
+                &w.alpha,
+                &w.beta,
+                &w.phi,
+                &mut w.gradient,
+            );
+
+            // Newton direction, regularised when singular or not a descent direction.
+            let mut used_mu = mu;
+            let mut step_kind = StepKind::Gradient;
+            loop {
+                self.matrix.assemble(&w.alpha, &w.beta, &w.jac, used_mu);
+                for (d, &p) in w.direction.iter_mut().zip(&w.phi) {
+                    *d = -p;
+                }
+                counts.factorizations += 1;
+                if self.matrix.factor_and_solve(&mut w.direction).is_ok() {
+                    let slope = dot(&w.gradient, &w.direction);
+                    let size = norm2(&w.direction);
+                    if slope <= -settings.descent_rho * size.powf(settings.descent_power) {
+                        step_kind = StepKind::Newton;
+                        break;
+                    }
+                }
+                used_mu = if used_mu == 0.0 {
+                    settings.regularization_initial
+                } else {
+                    used_mu * settings.regularization_increase
+                };
+                if used_mu > settings.regularization_max {
+                    break;
+                }
+            }
+            if step_kind == StepKind::Gradient {
+                used_mu = 0.0;
+                for (d, &g) in w.direction.iter_mut().zip(&w.gradient) {
+                    *d = -g;
+                }
+            }
+            // Keep a successful regularisation for the next iteration, smaller.
+            mu = if step_kind == StepKind::Newton && used_mu > 0.0 {
+                let next = used_mu * settings.regularization_decrease;
+                if next < settings.regularization_initial {
+                    0.0
+                } else {
+                    next
+                }
+            } else {
+                0.0
+            };
+
+            let try_jacobian_first = last_step_full_newton && step_kind == StepKind::Newton;
+            let mut outcome = line_search(
+                problem,
+                ncp,
+                &settings,
+                w,
+                reference,
+                merit,
+                try_jacobian_first,
+                &mut counts,
+            );
+            if matches!(outcome, LineSearch::Failed { .. }) && step_kind == StepKind::Newton {
+                step_kind = StepKind::Gradient;
+                used_mu = 0.0;
+                for (d, &g) in w.direction.iter_mut().zip(&w.gradient) {
+                    *d = -g;
+                }
+                outcome = line_search(
+                    problem,
+                    ncp,
+                    &settings,
+                    w,
+                    reference,
+                    merit,
+                    false,
+                    &mut counts,
+                );
+            }
+            let (step, trials, jacobian_done) = match outcome {
+                LineSearch::Accepted {
+                    step,
+                    trials,
+                    merit: m,
+                    jacobian_done,
+                } => {
+                    merit = m;
+                    (step, trials, jacobian_done)
+                }
+                LineSearch::Failed {
+                    all_non_finite: true,
+                } => break SolveStatus::NonFiniteEvaluation,
+                LineSearch::Failed {
+                    all_non_finite: false,
+                } => break SolveStatus::LineSearchFailed,
+            };
+            std::mem::swap(&mut w.z, &mut w.z_trial);
+            std::mem::swap(&mut w.f, &mut w.f_trial);
+            std::mem::swap(&mut w.phi, &mut w.phi_trial);
+            if !jacobian_done {
+                problem.residual_and_jacobian(&w.z, &mut w.f, &mut w.jac);
+                counts.residuals += 1;
+                counts.jacobians += 1;
+                // F is recomputed with the Jacobian; keep Phi consistent with it.
+                merit = fischer::evaluate_phi(ncp, &w.bounds, &w.z, &w.f, &mut w.phi);
+            }
+            jacobian_ok = all_finite(&w.jac);
+            counts.iterations += 1;
+            last_step_full_newton = step_kind == StepKind::Newton && step == 1.0;
+            residual = natural_residual(&w.bounds.lower, &w.bounds.upper, &w.z, &w.f);
+            if settings.record_log {
+                log.push(IterationRecord {
+                    iteration: counts.iterations,
+                    merit,
+                    residual,
+                    step_length: step,
+                    regularization: used_mu,
+                    step: step_kind,
+                    line_search_trials: trials,
+                });
+            }
+        };
+        debug_assert_eq!(w.z.len(), n);
+
+        Ok(SolveReport {
+            status,
+            z: w.z.clone(),
+            f: w.f.clone(),
+            residual,
+            merit,
+            iterations: counts.iterations,
+            residual_evaluations: counts.residuals,
+            jacobian_evaluations: counts.jacobians,
+            factorizations: counts.factorizations,
+            elapsed: start.elapsed(),
+            log,
+        })
+    }
+
+    fn check_problem<P: Mcp + ?Sized>(&self, problem: &P, z0: &[f64]) -> Result<(), SolverError> {
+        self.settings.validate()?;
+        let n = self.pattern.dim();
+        if problem.dim() != n {
+            return Err(SolverError::DimensionMismatch {
+                expected: n,
+                found: problem.dim(),
+            });
+        }
+        if problem.pattern() != &self.pattern {
+            return Err(SolverError::PatternMismatch {
+                expected_nnz: self.pattern.nnz(),
+                found_nnz: problem.pattern().nnz(),
+            });
+        }
+        let (lower, upper) = (problem.lower(), problem.upper());
+        if lower.len() != n {
+            return Err(crate::mcp::McpError::LengthMismatch {
+                what: "lower bounds",
+                expected: n,
+                found: lower.len(),
+            }
+            .into());
+        }
+        validate_bounds(lower, upper)?;
+        if z0.len() != n {
+            return Err(SolverError::StartLength {
+                expected: n,
+                found: z0.len(),
+            });
+        }
+        if let Some((index, &value)) = z0.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(SolverError::NonFiniteStart { index, value });
+        }
+        Ok(())
+    }
+}
+
+/// Remembers the last `memory` merits (a small ring kept in order).
+fn push_merit(history: &mut Vec<f64>, merit: f64, memory: usize) {
+    if memory <= 1 {
+        history.clear();
+        return;
+    }
+    if history.len() >= memory {
+        history.remove(0);
+    }
+    history.push(merit);
+}
+
+/// Backtracking Armijo search along `w.direction` from `w.z`, with a
+/// safeguarded quadratic interpolation of the merit. Leaves the accepted
+/// point in `w.z_trial`, `w.f_trial`, `w.phi_trial`.
+#[allow(clippy::too_many_arguments)]
+fn line_search<P: Mcp + ?Sized>(
+    problem: &mut P,
+    ncp: NcpFunction,
+    settings: &SolverSettings,
+    w: &mut Workspace,
+    reference: f64,
+    merit: f64,
+    jacobian_first: bool,
+    counts: &mut Counts,
+) -> LineSearch {
+    let slope = dot(&w.gradient, &w.direction);
+    if !(slope < 0.0) {
+        return LineSearch::Failed {
+            all_non_finite: false,
+        };
+    }
+    let mut step = 1.0f64;
+    let mut all_non_finite = true;
+    for trial in 1..=settings.max_line_search_steps {
+        for ((zt, &z), &d) in w.z_trial.iter_mut().zip(&w.z).zip(&w.direction) {
+            *zt = z + step * d;
+        }
+        let with_jacobian = jacobian_first && trial == 1;
+        if with_jacobian {
+            problem.residual_and_jacobian(&w.z_trial, &mut w.f_trial, &mut w.jac);
+            counts.jacobians += 1;
+        } else {
+            problem.residual(&w.z_trial, &mut w.f_trial);
+        }
+        counts.residuals += 1;
+        let trial_merit =
+            fischer::evaluate_phi(ncp, &w.bounds, &w.z_trial, &w.f_trial, &mut w.phi_trial);
+        if trial_merit.is_finite() {
+            all_non_finite = false;
+            if trial_merit <= reference + settings.armijo_sigma * step * slope {
+                return LineSearch::Accepted {
+                    step,
+                    trials: trial,
+                    merit: trial_merit,
+                    jacobian_done: with_jacobian,
+                };
+            }
+            // Minimiser of the quadratic through psi(0), psi'(0), psi(step).
+            let curvature = trial_merit - merit - slope * step;
+            let t = if curvature > 0.0 {
+                -slope * step * step / (2.0 * curvature)
+            } else {
+                0.0
+            };
+            step = t.clamp(settings.backtrack_min * step, settings.backtrack_max * step);
+        } else {
+            step *= settings.backtrack_min;
+        }
+        if step < settings.min_step_length {
+            break;
+        }
+    }
+    LineSearch::Failed { all_non_finite }
+}

@@ -1,0 +1,112 @@
+//! What a solve returns: status, solution, counts and an optional log.
+
+use std::time::Duration;
+
+/// How a solve ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum SolveStatus {
+    /// The natural residual is within the tolerance.
+    Solved,
+    /// `max_iterations` steps were taken without convergence.
+    IterationLimit,
+    /// The time limit passed without convergence.
+    TimeLimit,
+    /// Neither the Newton nor the gradient direction gave sufficient decrease
+    /// of the merit function: the method stalled (typically near a local
+    /// minimiser of the merit function that is not a solution).
+    LineSearchFailed,
+    /// `F` or its Jacobian returned NaN or an infinity at an iterate (or at
+    /// every trial point of a line search).
+    NonFiniteEvaluation,
+}
+
+impl SolveStatus {
+    /// The snake_case name used in JSON output, e.g. `"solved"`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            SolveStatus::Solved => "solved",
+            SolveStatus::IterationLimit => "iteration_limit",
+            SolveStatus::TimeLimit => "time_limit",
+            SolveStatus::LineSearchFailed => "line_search_failed",
+            SolveStatus::NonFiniteEvaluation => "non_finite_evaluation",
+        }
+    }
+}
+
+impl std::fmt::Display for SolveStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// Which direction an iteration stepped along.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StepKind {
+    /// No step: the record describes the starting point.
+    Start,
+    /// The (possibly regularised) semismooth Newton direction.
+    Newton,
+    /// The steepest-descent direction `-grad psi` of the merit function.
+    Gradient,
+}
+
+/// One iteration of the solver, recorded when `record_log` is set.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct IterationRecord {
+    /// Iteration number; 0 is the starting point.
+    pub iteration: usize,
+    /// Merit `psi = |Phi|^2 / 2` at this iterate.
+    pub merit: f64,
+    /// Natural residual at this iterate.
+    pub residual: f64,
+    /// Step length `t` of the step that reached this iterate (0 at the start).
+    pub step_length: f64,
+    /// Proximal regularisation `mu` used for that step (0 if none).
+    pub regularization: f64,
+    /// Direction of that step.
+    pub step: StepKind,
+    /// Merit evaluations in that step's line search.
+    pub line_search_trials: usize,
+}
+
+/// The outcome of [`Solver::solve`](super::Solver::solve).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SolveReport {
+    /// How the solve ended.
+    pub status: SolveStatus,
+    /// The last iterate (the solution if `status` is `Solved`).
+    pub z: Vec<f64>,
+    /// `F(z)` at the last iterate.
+    pub f: Vec<f64>,
+    /// Natural residual `|z - mid(l, u, z - F(z))|_inf` at the last iterate.
+    pub residual: f64,
+    /// Merit `|Phi(z)|^2 / 2` at the last iterate.
+    pub merit: f64,
+    /// Steps taken.
+    pub iterations: usize,
+    /// Evaluations of `F` (including those done together with the Jacobian).
+    pub residual_evaluations: usize,
+    /// Evaluations of the Jacobian.
+    pub jacobian_evaluations: usize,
+    /// Numeric LU factorizations.
+    pub factorizations: usize,
+    /// Wall-clock time of the solve; serialised as seconds (a float).
+    #[serde(serialize_with = "serialize_seconds")]
+    pub elapsed: Duration,
+    /// Per-iteration records (empty unless `record_log` is set).
+    pub log: Vec<IterationRecord>,
+}
+
+impl SolveReport {
+    /// `true` if the natural residual is within the tolerance.
+    pub fn is_solved(&self) -> bool {
+        self.status == SolveStatus::Solved
+    }
+}
+
+fn serialize_seconds<S: serde::Serializer>(d: &Duration, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_f64(d.as_secs_f64())
+}

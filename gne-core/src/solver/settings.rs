@@ -1,0 +1,204 @@
+//! Solver settings: tolerances, line search, regularisation, with defaults.
+
+use std::time::Duration;
+
+use super::SolverError;
+
+/// Which NCP function builds the reformulation `Phi(z) = 0`.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Reformulation {
+    /// The Fischer-Burmeister function `phi(a, b) = sqrt(a^2 + b^2) - a - b`.
+    FischerBurmeister,
+    /// The penalized Fischer-Burmeister function of Chen, Chen and Kanzow:
+    /// `lambda * phi(a, b) - (1 - lambda) * max(a, 0) * max(b, 0)`, with
+    /// `0 < lambda <= 1` (`lambda = 1` is plain Fischer-Burmeister). The
+    /// penalty term makes the merit function grow faster away from the
+    /// solution set, which often saves line-search steps far from it.
+    PenalizedFischerBurmeister {
+        /// Weight of the Fischer-Burmeister part, in `(0, 1]`; 0.95 is the
+        /// value recommended by Chen, Chen and Kanzow.
+        lambda: f64,
+    },
+}
+
+impl Reformulation {
+    /// The weight `lambda` of the Fischer-Burmeister part (1 for plain FB).
+    pub fn lambda(&self) -> f64 {
+        match *self {
+            Reformulation::FischerBurmeister => 1.0,
+            Reformulation::PenalizedFischerBurmeister { lambda } => lambda,
+        }
+    }
+}
+
+/// Settings of the semismooth Newton solver. Every field has a documented
+/// default ([`SolverSettings::default`]); change fields with struct update
+/// syntax:
+///
+/// ```
+/// use gne_core::solver::SolverSettings;
+/// let settings = SolverSettings { tolerance: 1e-10, max_iterations: 50, ..Default::default() };
+/// assert_eq!(settings.nonmonotone_memory, SolverSettings::default().nonmonotone_memory);
+/// ```
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SolverSettings {
+    /// Stop when the natural residual `|z - mid(l, u, z - F(z))|_inf` is at
+    /// most this. Default `1e-8`.
+    pub tolerance: f64,
+    /// Maximum number of Newton (or gradient) steps. Default `100`.
+    pub max_iterations: usize,
+    /// Wall-clock limit, checked once per iteration. Default `None`.
+    pub time_limit: Option<Duration>,
+    /// The NCP function. Default [`Reformulation::FischerBurmeister`].
+    pub reformulation: Reformulation,
+    /// Armijo constant `sigma` in `psi(z + t d) <= psi_ref + sigma t grad psi' d`,
+    /// in `(0, 1/2)`. Default `1e-4`.
+    pub armijo_sigma: f64,
+    /// Smallest factor by which a rejected step length is shrunk, in `(0, 1)`;
+    /// the actual factor comes from a safeguarded quadratic interpolation in
+    /// `[backtrack_min, backtrack_max]`. Default `0.1`.
+    pub backtrack_min: f64,
+    /// Largest shrink factor of a rejected step, in `[backtrack_min, 1)`.
+    /// Default `0.5`.
+    pub backtrack_max: f64,
+    /// Give up the line search (and try the gradient direction, then stop with
+    /// [`SolveStatus::LineSearchFailed`](super::SolveStatus::LineSearchFailed))
+    /// below this step length. Default `1e-12`.
+    pub min_step_length: f64,
+    /// Maximum merit evaluations per line search. Default `40`.
+    pub max_line_search_steps: usize,
+    /// Non-monotone line search: the Armijo reference value is the largest
+    /// merit of the last `nonmonotone_memory` iterates (Grippo, Lampariello,
+    /// Lucidi). `1` is the classic monotone Armijo rule. Default `1`.
+    pub nonmonotone_memory: usize,
+    /// The Newton direction `d` is used only if `grad psi' d <= -descent_rho |d|^descent_power`;
+    /// otherwise the solver regularises, then falls back to `-grad psi`.
+    /// Default `1e-8` (De Luca, Facchinei, Kanzow).
+    pub descent_rho: f64,
+    /// Exponent `p > 2` of the descent test (rejects the huge steps of a
+    /// nearly singular system). Default `2.1`.
+    pub descent_power: f64,
+    /// First proximal regularisation `mu` in `(H + mu I) d = -Phi` after a
+    /// singular, non-finite or non-descent Newton system. Default `1e-8`.
+    pub regularization_initial: f64,
+    /// Factor by which `mu` grows after each failed attempt. Default `100`.
+    pub regularization_increase: f64,
+    /// Factor by which `mu` shrinks after a successful regularised step; `mu`
+    /// is reset to zero once it drops below `regularization_initial`.
+    /// Default `0.1`.
+    pub regularization_decrease: f64,
+    /// Largest `mu` tried before falling back to the gradient step.
+    /// Default `1e2`.
+    pub regularization_max: f64,
+    /// Keep an [`IterationRecord`](super::IterationRecord) per iteration in
+    /// [`SolveReport::log`](super::SolveReport::log). Default `false`.
+    pub record_log: bool,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        Self {
+            tolerance: 1e-8,
+            max_iterations: 100,
+            time_limit: None,
+            reformulation: Reformulation::FischerBurmeister,
+            armijo_sigma: 1e-4,
+            backtrack_min: 0.1,
+            backtrack_max: 0.5,
+            min_step_length: 1e-12,
+            max_line_search_steps: 40,
+            nonmonotone_memory: 1,
+            descent_rho: 1e-8,
+            descent_power: 2.1,
+            regularization_initial: 1e-8,
+            regularization_increase: 100.0,
+            regularization_decrease: 0.1,
+            regularization_max: 1e2,
+            record_log: false,
+        }
+    }
+}
+
+impl SolverSettings {
+    /// Checks every field's range.
+    ///
+    /// # Errors
+    /// [`SolverError::InvalidSettings`] naming the first bad field.
+    pub fn validate(&self) -> Result<(), SolverError> {
+        let bad = |name: &'static str, value: f64, requirement: &'static str| {
+            Err(SolverError::InvalidSettings {
+                name,
+                value,
+                requirement,
+            })
+        };
+        let positive = |x: f64| x.is_finite() && x > 0.0;
+        if !positive(self.tolerance) {
+            return bad("tolerance", self.tolerance, "a finite number > 0");
+        }
+        if !(self.armijo_sigma > 0.0 && self.armijo_sigma < 0.5) {
+            return bad("armijo_sigma", self.armijo_sigma, "in (0, 0.5)");
+        }
+        if !(self.backtrack_min > 0.0 && self.backtrack_min < 1.0) {
+            return bad("backtrack_min", self.backtrack_min, "in (0, 1)");
+        }
+        if !(self.backtrack_max >= self.backtrack_min && self.backtrack_max < 1.0) {
+            return bad("backtrack_max", self.backtrack_max, "in [backtrack_min, 1)");
+        }
+        if !(self.min_step_length > 0.0 && self.min_step_length < 1.0) {
+            return bad("min_step_length", self.min_step_length, "in (0, 1)");
+        }
+        if self.max_line_search_steps == 0 {
+            return bad("max_line_search_steps", 0.0, "at least 1");
+        }
+        if self.nonmonotone_memory == 0 {
+            return bad("nonmonotone_memory", 0.0, "at least 1 (1 = monotone)");
+        }
+        if !positive(self.descent_rho) {
+            return bad("descent_rho", self.descent_rho, "a finite number > 0");
+        }
+        if !(self.descent_power.is_finite() && self.descent_power > 1.0) {
+            return bad(
+                "descent_power",
+                self.descent_power,
+                "finite and > 1 (2.1 is usual)",
+            );
+        }
+        if !positive(self.regularization_initial) {
+            return bad(
+                "regularization_initial",
+                self.regularization_initial,
+                "a finite number > 0",
+            );
+        }
+        if !(self.regularization_increase.is_finite() && self.regularization_increase > 1.0) {
+            return bad(
+                "regularization_increase",
+                self.regularization_increase,
+                "finite and > 1",
+            );
+        }
+        if !(self.regularization_decrease > 0.0 && self.regularization_decrease < 1.0) {
+            return bad(
+                "regularization_decrease",
+                self.regularization_decrease,
+                "in (0, 1)",
+            );
+        }
+        if !(self.regularization_max.is_finite()
+            && self.regularization_max >= self.regularization_initial)
+        {
+            return bad(
+                "regularization_max",
+                self.regularization_max,
+                "finite and >= regularization_initial",
+            );
+        }
+        let lambda = self.reformulation.lambda();
+        if !(lambda > 0.0 && lambda <= 1.0) {
+            return bad("reformulation lambda", lambda, "in (0, 1]");
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,213 @@
+//! Random LCPs and box-constrained affine MCPs with P-matrices: the solution
+//! is unique, so the solver's answer is compared with an independent
+//! enumeration of active sets (dense nalgebra solves) and with the
+//! complementarity conditions themselves.
+
+use gne_core::mcp::{ClosureMcp, JacobianPattern, natural_residual};
+use gne_core::solver::{Solver, SolverSettings};
+use nalgebra::{DMatrix, DVector};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// `B' B + S + I` with `S` skew: positive definite (not symmetric), hence a P-matrix.
+fn random_p_matrix(n: usize, rng: &mut ChaCha8Rng) -> DMatrix<f64> {
+    let b = DMatrix::from_fn(n, n, |_, _| rng.random_range(-1.0..1.0));
+    let s = DMatrix::from_fn(n, n, |_, _| rng.random_range(-1.0..1.0));
+    &b.transpose() * &b + (&s - s.transpose()) + DMatrix::identity(n, n)
+}
+
+/// Strictly row diagonally dominant with a positive diagonal: a P-matrix.
+fn random_dominant_matrix(n: usize, rng: &mut ChaCha8Rng) -> DMatrix<f64> {
+    let mut m: DMatrix<f64> = DMatrix::from_fn(n, n, |_, _| rng.random_range(-1.0..1.0));
+    for i in 0..n {
+        let off: f64 = (0..n).filter(|&j| j != i).map(|j| m[(i, j)].abs()).sum();
+        m[(i, i)] = off + rng.random_range(0.5..2.0);
+    }
+    m
+}
+
+fn affine_mcp(
+    m: DMatrix<f64>,
+    q: DVector<f64>,
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+) -> ClosureMcp<impl FnMut(&[f64], &mut [f64]), impl FnMut(&[f64], &mut [f64])> {
+    let n = q.len();
+    let m2 = m.clone();
+    ClosureMcp::new(
+        lower,
+        upper,
+        JacobianPattern::dense(n),
+        move |z: &[f64], f: &mut [f64]| {
+            for i in 0..n {
+                f[i] = q[i] + (0..n).map(|j| m[(i, j)] * z[j]).sum::<f64>();
+            }
+        },
+        // Dense pattern: column-major order, which is nalgebra's storage order.
+        move |_z: &[f64], jac: &mut [f64]| jac.copy_from_slice(m2.as_slice()),
+    )
+    .unwrap()
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Active {
+    Lower,
+    Upper,
+    Inactive,
+}
+
+/// Enumerates all active sets of the box MCP `l <= z <= u ⟂ M z + q` and
+/// returns every solution found (one, for a P-matrix).
+fn enumerate_solutions(
+    m: &DMatrix<f64>,
+    q: &DVector<f64>,
+    l: &[f64],
+    u: &[f64],
+) -> Vec<DVector<f64>> {
+    let n = q.len();
+    let mut found = Vec::new();
+    let mut state = vec![Active::Lower; n];
+    let total = 3usize.pow(n as u32);
+    'sets: for code in 0..total {
+        let mut c = code;
+        for s in state.iter_mut() {
+            *s = match c % 3 {
+                0 => Active::Lower,
+                1 => Active::Upper,
+                _ => Active::Inactive,
+            };
+            c /= 3;
+        }
+        let mut z = DVector::zeros(n);
+        for i in 0..n {
+            match state[i] {
+                Active::Lower if l[i].is_finite() => z[i] = l[i],
+                Active::Upper if u[i].is_finite() && u[i] > l[i] => z[i] = u[i],
+                Active::Inactive if l[i] < u[i] => {}
+                _ => continue 'sets,
+            }
+        }
+        let free: Vec<usize> = (0..n).filter(|&i| state[i] == Active::Inactive).collect();
+        if !free.is_empty() {
+            let k = free.len();
+            let a = DMatrix::from_fn(k, k, |r, c| m[(free[r], free[c])]);
+            let rhs_full = -(m * &z + q);
+            let rhs = DVector::from_fn(k, |r, _| rhs_full[free[r]]);
+            let Some(x) = a.lu().solve(&rhs) else {
+                continue;
+            };
+            for (r, &i) in free.iter().enumerate() {
+                z[i] = x[r];
+            }
+        }
+        let f = m * &z + q;
+        let eps = 1e-10;
+        let ok = (0..n).all(|i| match state[i] {
+            Active::Lower => l[i] == u[i] || f[i] >= -eps,
+            Active::Upper => f[i] <= eps,
+            Active::Inactive => z[i] >= l[i] - eps && z[i] <= u[i] + eps,
+        });
+        if ok && !found.iter().any(|s: &DVector<f64>| (s - &z).amax() < 1e-8) {
+            found.push(z);
+        }
+    }
+    found
+}
+
+fn check_complementarity(z: &[f64], f: &[f64], l: &[f64], u: &[f64], tol: f64) {
+    for i in 0..z.len() {
+        assert!(
+            z[i] >= l[i] - tol && z[i] <= u[i] + tol,
+            "z[{i}] = {} outside [{}, {}]",
+            z[i],
+            l[i],
+            u[i]
+        );
+        if z[i] - l[i] > tol {
+            assert!(f[i] <= tol, "z[{i}] above its lower bound but F = {}", f[i]);
+        }
+        if u[i] - z[i] > tol {
+            assert!(
+                f[i] >= -tol,
+                "z[{i}] below its upper bound but F = {}",
+                f[i]
+            );
+        }
+    }
+}
+
+#[test]
+fn random_lcps_match_active_set_enumeration() {
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    for case in 0..40 {
+        let n = 1 + case % 8;
+        let m = if case % 2 == 0 {
+            random_p_matrix(n, &mut rng)
+        } else {
+            random_dominant_matrix(n, &mut rng)
+        };
+        let q = DVector::from_fn(n, |_, _| rng.random_range(-3.0..3.0));
+        let (l, u) = (vec![0.0; n], vec![f64::INFINITY; n]);
+        let truth = enumerate_solutions(&m, &q, &l, &u);
+        assert_eq!(truth.len(), 1, "a P-matrix LCP has exactly one solution");
+        let z0: Vec<f64> = (0..n).map(|_| rng.random_range(-5.0..5.0)).collect();
+        let mut problem = affine_mcp(m, q, l.clone(), u.clone());
+        let mut solver =
+            Solver::new(&JacobianPattern::dense(n), SolverSettings::default()).unwrap();
+        let report = solver.solve(&mut problem, &z0).unwrap();
+        assert!(report.is_solved(), "case {case}: {:?}", report.status);
+        let error = (DVector::from_column_slice(&report.z) - &truth[0]).amax();
+        assert!(
+            error < 1e-7,
+            "case {case}: distance to the enumerated solution {error}"
+        );
+        check_complementarity(&report.z, &report.f, &l, &u, 1e-7);
+    }
+}
+
+#[test]
+fn random_box_mcps_with_mixed_bounds_match_enumeration() {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for case in 0..40 {
+        let n = 1 + case % 6;
+        let m = if case % 2 == 0 {
+            random_p_matrix(n, &mut rng)
+        } else {
+            random_dominant_matrix(n, &mut rng)
+        };
+        let q = DVector::from_fn(n, |_, _| rng.random_range(-4.0..4.0));
+        let mut l = vec![0.0; n];
+        let mut u = vec![0.0; n];
+        for i in 0..n {
+            let a = rng.random_range(-1.5..0.5);
+            let b = a + rng.random_range(0.0..2.0);
+            (l[i], u[i]) = match rng.random_range(0..5) {
+                0 => (f64::NEG_INFINITY, f64::INFINITY),
+                1 => (a, f64::INFINITY),
+                2 => (f64::NEG_INFINITY, b),
+                3 => (a, a),
+                _ => (a, b),
+            };
+        }
+        let truth = enumerate_solutions(&m, &q, &l, &u);
+        assert_eq!(
+            truth.len(),
+            1,
+            "case {case}: a P-matrix box MCP has exactly one solution"
+        );
+        let z0: Vec<f64> = (0..n).map(|_| rng.random_range(-10.0..10.0)).collect();
+        let mut problem = affine_mcp(m, q, l.clone(), u.clone());
+        let mut solver =
+            Solver::new(&JacobianPattern::dense(n), SolverSettings::default()).unwrap();
+        let report = solver.solve(&mut problem, &z0).unwrap();
+        assert!(report.is_solved(), "case {case}: {:?}", report.status);
+        let error = (DVector::from_column_slice(&report.z) - &truth[0]).amax();
+        assert!(
+            error < 1e-7,
+            "case {case}: distance to the enumerated solution {error}"
+        );
+        check_complementarity(&report.z, &report.f, &l, &u, 1e-7);
+        let recomputed = natural_residual(&l, &u, &report.z, &report.f);
+        assert!(recomputed <= 1e-8);
+    }
+}
