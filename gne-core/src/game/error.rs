@@ -1,5 +1,7 @@
 //! Errors of the game layer.
 
+use crate::mcp::McpError;
+
 /// What went wrong when building or solving a game.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -16,4 +18,63 @@ pub enum GameError {
     /// players, an element that touches a variable twice or out of range).
     #[error("inconsistent game structure: {0}")]
     Structure(String),
+    /// A shared-multiplier weight is zero, negative, NaN or infinite.
+    #[error(
+        "shared weight of player {player} on shared constraint {row} is {value}; \
+         weights scale the shared multipliers and must be positive and finite \
+         (use 1 everywhere for the normalized GNE)"
+    )]
+    InvalidWeight {
+        /// The player whose weight is wrong.
+        player: usize,
+        /// The shared-constraint row (`0` for a per-player scalar weight).
+        row: usize,
+        /// The value given.
+        value: f64,
+    },
+    /// A vector or matrix given to the game layer has the wrong size.
+    #[error("{what} has length {found}, expected {expected}")]
+    LengthMismatch {
+        /// Which input.
+        what: &'static str,
+        /// The length the game needs.
+        expected: usize,
+        /// The length given.
+        found: usize,
+    },
+    /// A numeric input (start point, candidate point) holds NaN or infinity.
+    #[error("{what} has a non-finite entry at index {index}; give finite numbers")]
+    NonFiniteInput {
+        /// Which input.
+        what: &'static str,
+        /// The first bad index.
+        index: usize,
+    },
+    /// A player index is out of range.
+    #[error("player {player} does not exist: the game has {num_players} players")]
+    UnknownPlayer {
+        /// The index given.
+        player: usize,
+        /// Number of players of the game.
+        num_players: usize,
+    },
+    /// The set of active players of a KKT system is empty or repeats a player.
+    #[error("invalid set of active players: {0}")]
+    ActivePlayers(String),
+    /// An element evaluated to NaN or infinity where the game layer needs a
+    /// finite number (a cost or a constraint value outside a solve).
+    #[error("element `{label}` output {output} is not finite at the given point")]
+    NonFiniteElement {
+        /// The element's label.
+        label: String,
+        /// The first non-finite output.
+        output: usize,
+    },
+    /// The KKT system could not be built as an MCP.
+    #[error("building the KKT system failed: {0}")]
+    Mcp(#[from] McpError),
+    /// The MCP solver refused the problem (not a failure to converge: that is
+    /// reported in the solution's status).
+    #[error("the MCP solver failed: {0}")]
+    Solver(String),
 }

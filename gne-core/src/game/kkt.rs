@@ -1,0 +1,735 @@
+//! The KKT system of a game with shared-multiplier weights, as an [`Mcp`].
+//!
+//! For every active player `i`, the rows of its primal variables are
+//!
+//! ```text
+//! grad_{x_i} [ J_i + mu_i' h_i + lambda_i' g_i + (A_i sigma)' s ]
+//! ```
+//!
+//! and the multiplier rows are the constraints: `h(x)` for `mu` (free),
+//! `-g(x) >= 0` for `lambda >= 0` and `-s(x) >= 0` for `sigma >= 0`. Players
+//! that are not active keep their primal variables at given constants; their
+//! private constraints and multipliers do not appear at all, and neither do
+//! shared constraints that touch no active player.
+//!
+//! The sparsity pattern and, for every element, the storage slot of every
+//! local contribution are computed once at construction; evaluation is a
+//! gather, one element evaluation, and a scatter, with no allocation.
+
+use crate::element::{DerivativeOrder, ElementOutput};
+use crate::mcp::{JacobianPattern, Mcp, natural_residual};
+
+use super::layout::NONE;
+use super::{ElementKind, Game, GameError, GameStructure, KktLayout, SharedWeights};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Role {
+    Cost,
+    Equality,
+    Inequality,
+    Shared,
+}
+
+/// Precomputed scatter targets of one element.
+#[derive(Debug, Clone)]
+struct ElementPlan<K> {
+    element: usize,
+    key: K,
+    role: Role,
+    vars: Vec<usize>,
+    outputs: usize,
+    /// z index of the first multiplier (constraints only).
+    first_mult: usize,
+    /// Global shared row of the first output (shared elements only).
+    shared_row: usize,
+    /// Per local variable: the z row that receives this element's
+    /// stationarity contribution, or `NONE`.
+    holder_z: Vec<usize>,
+    /// Per local variable: the player owning that row (for weights).
+    holder_player: Vec<usize>,
+    /// `k x k`: slot of `(holder row a, primal column b)`, or `NONE`.
+    hess_slots: Vec<usize>,
+    /// `m x k`: slot of `(multiplier row c, primal column b)`, or `NONE`.
+    row_slots: Vec<usize>,
+    /// `m x k`: slot of `(holder row a, multiplier column c)`, or `NONE`.
+    col_slots: Vec<usize>,
+}
+
+/// A cost term, kept for per-player cost evaluation.
+#[derive(Debug, Clone)]
+struct CostTerm<K> {
+    element: usize,
+    player: usize,
+    key: K,
+    vars: Vec<usize>,
+}
+
+/// Everything of a KKT system except the game reference: owned, so that a
+/// solver can keep it across solves while the game's parameters change.
+#[derive(Debug, Clone)]
+pub(crate) struct KktAssembly<K> {
+    layout: KktLayout,
+    plans: Vec<ElementPlan<K>>,
+    costs: Vec<CostTerm<K>>,
+    labels: Vec<String>,
+    num_players: usize,
+    num_shared: usize,
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    pattern: JacobianPattern,
+    /// Effective weights (row-major player x shared row): the caller's, or all
+    /// ones when a single player is active.
+    weights: Vec<f64>,
+    x_full: Vec<f64>,
+    x_local: Vec<f64>,
+    out: ElementOutput,
+    last_error: Option<(usize, usize)>,
+}
+
+impl<K: Clone> KktAssembly<K> {
+    fn new(
+        structure: &GameStructure<K>,
+        weights: &SharedWeights,
+        active: &[usize],
+        x_fixed: &[f64],
+    ) -> Result<Self, GameError> {
+        structure.validate()?;
+        weights.check_shape(structure)?;
+        let layout = KktLayout::new(structure, active)?;
+        let n = structure.num_vars();
+
+        let owner: Vec<usize> = {
+            let mut o = vec![0; n];
+            for (p, pl) in structure.players.iter().enumerate() {
+                o[pl.vars.clone()].fill(p);
+            }
+            o
+        };
+
+        // First pass: which elements take part, and their entries.
+        struct Draft {
+            element: usize,
+            role: Role,
+            holder_z: Vec<usize>,
+            local_z: Vec<usize>,
+        }
+        let mut drafts = Vec::new();
+        let mut entries: Vec<(usize, usize)> = (0..layout.dim()).map(|i| (i, i)).collect();
+        for (e, el) in structure.elements.iter().enumerate() {
+            let local_z: Vec<usize> = el.vars.iter().map(|&v| layout.var_z_raw(v)).collect();
+            // The player whose stationarity rows receive the element (`None`:
+            // every active player it touches, for shared constraints).
+            let (role, holder) = match el.kind {
+                ElementKind::Cost { player } => (Role::Cost, Some(player)),
+                ElementKind::Equality { player } => (Role::Equality, Some(player)),
+                ElementKind::Inequality { player } => (Role::Inequality, Some(player)),
+                ElementKind::Shared => (Role::Shared, None),
+            };
+            let holder_z: Vec<usize> = el
+                .vars
+                .iter()
+                .zip(&local_z)
+                .map(|(&v, &z)| {
+                    if z != NONE && holder.is_none_or(|p| owner[v] == p) {
+                        z
+                    } else {
+                        NONE
+                    }
+                })
+                .collect();
+            let is_constraint = role != Role::Cost;
+            if is_constraint && layout.element_mult(e) == NONE {
+                continue; // an inactive player's constraint, or a shared one nobody active touches
+            }
+            if !is_constraint && holder_z.iter().all(|&z| z == NONE) {
+                continue; // contributes to no active stationarity row
+            }
+            for &a in holder_z.iter().filter(|&&a| a != NONE) {
+                for &b in local_z.iter().filter(|&&b| b != NONE) {
+                    entries.push((a, b));
+                }
+            }
+            if is_constraint {
+                let first = layout.element_mult(e);
+                for c in first..first + el.outputs {
+                    for &b in local_z.iter().filter(|&&b| b != NONE) {
+                        entries.push((c, b));
+                    }
+                    for &a in holder_z.iter().filter(|&&a| a != NONE) {
+                        entries.push((a, c));
+                    }
+                }
+            }
+            drafts.push(Draft {
+                element: e,
+                role,
+                holder_z,
+                local_z,
+            });
+        }
+        let pattern = JacobianPattern::from_entries_merged(layout.dim(), &entries)?;
+
+        let slot = |r: usize, c: usize| -> usize {
+            if r == NONE || c == NONE {
+                NONE
+            } else {
+                pattern
+                    .position(r, c)
+                    .expect("every contribution is in the pattern")
+            }
+        };
+        let mut plans = Vec::with_capacity(drafts.len());
+        for d in drafts {
+            let el = &structure.elements[d.element];
+            let (k, m) = (el.vars.len(), el.outputs);
+            let mut hess_slots = vec![NONE; k * k];
+            for a in 0..k {
+                for b in 0..k {
+                    hess_slots[a * k + b] = slot(d.holder_z[a], d.local_z[b]);
+                }
+            }
+            let first_mult = layout.element_mult(d.element);
+            let (mut row_slots, mut col_slots) = (vec![NONE; m * k], vec![NONE; m * k]);
+            if d.role != Role::Cost {
+                for c in 0..m {
+                    for b in 0..k {
+                        row_slots[c * k + b] = slot(first_mult + c, d.local_z[b]);
+                        col_slots[c * k + b] = slot(d.holder_z[b], first_mult + c);
+                    }
+                }
+            }
+            plans.push(ElementPlan {
+                element: d.element,
+                key: el.key.clone(),
+                role: d.role,
+                vars: el.vars.clone(),
+                outputs: m,
+                first_mult,
+                shared_row: layout.element_shared_row(d.element),
+                holder_player: el.vars.iter().map(|&v| owner[v]).collect(),
+                holder_z: d.holder_z,
+                hess_slots,
+                row_slots,
+                col_slots,
+            });
+        }
+
+        let costs = structure
+            .elements
+            .iter()
+            .enumerate()
+            .filter_map(|(e, el)| match el.kind {
+                ElementKind::Cost { player } => Some(CostTerm {
+                    element: e,
+                    player,
+                    key: el.key.clone(),
+                    vars: el.vars.clone(),
+                }),
+                _ => None,
+            })
+            .collect();
+
+        let max_vars = structure
+            .elements
+            .iter()
+            .map(|e| e.vars.len())
+            .max()
+            .unwrap_or(0);
+        let max_outputs = structure
+            .elements
+            .iter()
+            .map(|e| e.outputs)
+            .max()
+            .unwrap_or(0);
+        let (lower, upper) = layout.bounds(structure);
+        let mut asm = Self {
+            plans,
+            costs,
+            labels: structure.elements.iter().map(|e| e.label.clone()).collect(),
+            num_players: structure.players.len(),
+            num_shared: structure.num_shared(),
+            lower,
+            upper,
+            pattern,
+            weights: Vec::new(),
+            x_full: vec![0.0; n],
+            x_local: vec![0.0; max_vars],
+            out: ElementOutput::new(max_vars, max_outputs),
+            last_error: None,
+            layout,
+        };
+        asm.set_weights(weights)?;
+        asm.set_fixed_primal(x_fixed)?;
+        Ok(asm)
+    }
+
+    /// Adopts new keys, labels and bounds from a structure with the same
+    /// sparsity (checked by the caller with [`GameStructure::same_sparsity`]).
+    #[allow(dead_code)] // used by the game solver
+    pub(crate) fn refresh(&mut self, structure: &GameStructure<K>) {
+        for plan in &mut self.plans {
+            plan.key = structure.elements[plan.element].key.clone();
+        }
+        for cost in &mut self.costs {
+            cost.key = structure.elements[cost.element].key.clone();
+        }
+        for (label, el) in self.labels.iter_mut().zip(&structure.elements) {
+            label.clone_from(&el.label);
+        }
+        let (lower, upper) = self.layout.bounds(structure);
+        self.lower = lower;
+        self.upper = upper;
+    }
+
+    pub(crate) fn set_weights(&mut self, weights: &SharedWeights) -> Result<(), GameError> {
+        if weights.num_players() != self.num_players || weights.num_shared() != self.num_shared {
+            return Err(GameError::LengthMismatch {
+                what: "shared weights (players x shared rows)",
+                expected: self.num_players * self.num_shared,
+                found: weights.num_players() * weights.num_shared(),
+            });
+        }
+        self.weights.clear();
+        if self.layout.active_players().len() == 1 {
+            // A lone player's multiplier is its own, actual one.
+            self.weights.resize(self.num_players * self.num_shared, 1.0);
+        } else {
+            self.weights.extend_from_slice(weights.values());
+        }
+        Ok(())
+    }
+
+    pub(crate) fn set_fixed_primal(&mut self, x: &[f64]) -> Result<(), GameError> {
+        let n = self.x_full.len();
+        if x.len() != n {
+            return Err(GameError::LengthMismatch {
+                what: "fixed primal point",
+                expected: n,
+                found: x.len(),
+            });
+        }
+        for (v, &xv) in x.iter().enumerate() {
+            if self.layout.z_of_var(v).is_none() && !xv.is_finite() {
+                return Err(GameError::NonFiniteInput {
+                    what: "fixed primal point",
+                    index: v,
+                });
+            }
+        }
+        self.x_full.copy_from_slice(x);
+        Ok(())
+    }
+
+    fn weight(&self, plan: &ElementPlan<K>, a: usize, c: usize) -> f64 {
+        if plan.role == Role::Shared {
+            self.weights[plan.holder_player[a] * self.num_shared + plan.shared_row + c]
+        } else {
+            1.0
+        }
+    }
+
+    fn assemble<G: Game<Key = K>>(
+        &mut self,
+        game: &G,
+        z: &[f64],
+        f: &mut [f64],
+        mut jac: Option<&mut [f64]>,
+    ) {
+        for (zi, &zv) in z[self.layout.primal_range()].iter().enumerate() {
+            let v = self.layout.var_of_z(zi).expect("primal entry");
+            self.x_full[v] = zv;
+        }
+        f.fill(0.0);
+        if let Some(j) = jac.as_deref_mut() {
+            j.fill(0.0);
+        }
+        let order = if jac.is_some() {
+            DerivativeOrder::Hessian
+        } else {
+            DerivativeOrder::Gradient
+        };
+        self.last_error = None;
+        for p in 0..self.plans.len() {
+            let plan = &self.plans[p];
+            let k = plan.vars.len();
+            for (b, &v) in plan.vars.iter().enumerate() {
+                self.x_local[b] = self.x_full[v];
+            }
+            if let Err(err) = game.eval_element(&plan.key, &self.x_local[..k], order, &mut self.out)
+            {
+                self.last_error.get_or_insert((plan.element, err.output));
+                continue;
+            }
+            let out = &self.out;
+            if plan.role == Role::Cost {
+                for a in 0..k {
+                    let r = plan.holder_z[a];
+                    if r == NONE {
+                        continue;
+                    }
+                    f[r] += out.jacobian(0, a);
+                    if let Some(jac) = jac.as_deref_mut() {
+                        for b in 0..k {
+                            let s = plan.hess_slots[a * k + b];
+                            if s != NONE {
+                                jac[s] += out.hessian(0, a, b);
+                            }
+                        }
+                    }
+                }
+                continue;
+            }
+            let sign = if plan.role == Role::Equality {
+                1.0
+            } else {
+                -1.0
+            };
+            for c in 0..plan.outputs {
+                let mrow = plan.first_mult + c;
+                let y = z[mrow];
+                f[mrow] = sign * out.value(c);
+                if let Some(jac) = jac.as_deref_mut() {
+                    for b in 0..k {
+                        let s = plan.row_slots[c * k + b];
+                        if s != NONE {
+                            jac[s] += sign * out.jacobian(c, b);
+                        }
+                    }
+                }
+                for a in 0..k {
+                    let r = plan.holder_z[a];
+                    if r == NONE {
+                        continue;
+                    }
+                    let w = self.weight(plan, a, c);
+                    f[r] += w * y * out.jacobian(c, a);
+                    if let Some(jac) = jac.as_deref_mut() {
+                        jac[plan.col_slots[c * k + a]] += w * out.jacobian(c, a);
+                        for b in 0..k {
+                            let s = plan.hess_slots[a * k + b];
+                            if s != NONE {
+                                jac[s] += w * y * out.hessian(c, a, b);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        if self.last_error.is_some() {
+            // The solver sees NaN and reports a non-finite evaluation.
+            f.fill(f64::NAN);
+        }
+    }
+
+    fn player_costs<G: Game<Key = K>>(
+        &mut self,
+        game: &G,
+        x: &[f64],
+    ) -> Result<Vec<f64>, GameError> {
+        let n = self.x_full.len();
+        if x.len() != n {
+            return Err(GameError::LengthMismatch {
+                what: "primal point",
+                expected: n,
+                found: x.len(),
+            });
+        }
+        let mut costs = vec![0.0; self.num_players];
+        for term in &self.costs {
+            for (b, &v) in term.vars.iter().enumerate() {
+                self.x_local[b] = x[v];
+            }
+            let k = term.vars.len();
+            game.eval_element(
+                &term.key,
+                &self.x_local[..k],
+                DerivativeOrder::Value,
+                &mut self.out,
+            )
+            .map_err(|e| GameError::NonFiniteElement {
+                label: self.labels[term.element].clone(),
+                output: e.output,
+            })?;
+            costs[term.player] += self.out.value(0);
+        }
+        Ok(costs)
+    }
+}
+
+/// The KKT system of a game (or of one player's best response) as a mixed
+/// complementarity problem; see the [module documentation](self) and
+/// [`KktLayout`] for the layout of `z`.
+///
+/// ```
+/// use gne_core::element::{evaluate, DerivativeOrder, ElementFn, ElementOutput, NonFiniteElement};
+/// use gne_core::game::*;
+/// use gne_core::mcp::Mcp;
+/// use num_dual::DualNum;
+///
+/// /// One player: min (x - 2)^2 subject to x <= 1 (a private inequality).
+/// struct Toy;
+/// struct Cost;
+/// impl ElementFn<1, 1> for Cost {
+///     fn eval<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D; 1]) -> [D; 1] {
+///         [(v[0] - 2.0) * (v[0] - 2.0)]
+///     }
+/// }
+/// struct Cap;
+/// impl ElementFn<1, 1> for Cap {
+///     fn eval<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D; 1]) -> [D; 1] {
+///         [v[0] - 1.0]
+///     }
+/// }
+/// impl Game for Toy {
+///     type Key = usize;
+///     fn structure(&self) -> Result<GameStructure<usize>, GameError> {
+///         let el = |kind, key| ElementSpec { kind, key, vars: vec![0], outputs: 1, label: format!("e{key}") };
+///         Ok(GameStructure {
+///             players: vec![PlayerLayout { name: "p".into(), vars: 0..1 }],
+///             blocks: vec![],
+///             lower: vec![f64::NEG_INFINITY],
+///             upper: vec![f64::INFINITY],
+///             elements: vec![el(ElementKind::Cost { player: 0 }, 0), el(ElementKind::Inequality { player: 0 }, 1)],
+///         })
+///     }
+///     fn eval_element(&self, key: &usize, x: &[f64], order: DerivativeOrder, out: &mut ElementOutput)
+///         -> Result<(), NonFiniteElement> {
+///         if *key == 0 { evaluate(&Cost, x, order, out) } else { evaluate(&Cap, x, order, out) }
+///     }
+/// }
+///
+/// let game = Toy;
+/// let structure = game.structure().unwrap();
+/// let weights = SharedWeights::normalized(&structure);
+/// let mut kkt = KktSystem::full(&game, &structure, &weights).unwrap();
+/// // z = [x, lambda]; at the solution x = 1, lambda = 2: F = [2(x-2) + lambda, -(x-1)] = 0.
+/// let mut f = [0.0; 2];
+/// kkt.residual(&[1.0, 2.0], &mut f);
+/// assert_eq!(f, [0.0, 0.0]);
+/// assert_eq!(kkt.layout().lambda_range(), 1..2);
+/// ```
+pub struct KktSystem<'g, G: Game> {
+    game: &'g G,
+    asm: KktAssembly<G::Key>,
+}
+
+impl<'g, G: Game> KktSystem<'g, G> {
+    /// The KKT system of `game` with the players in `active` optimising and the
+    /// others' primal variables held at their values in `x_fixed` (length
+    /// `num_vars`; entries of active players are ignored). With a single
+    /// active player the shared rows use weight 1, so that `sigma` is that
+    /// player's actual multiplier.
+    ///
+    /// # Errors
+    /// [`GameError::Structure`] for an inconsistent structure, weight shape
+    /// errors, [`GameError::ActivePlayers`]/[`GameError::UnknownPlayer`] for
+    /// a bad active set, and length or non-finite errors for `x_fixed`.
+    pub fn new(
+        game: &'g G,
+        structure: &GameStructure<G::Key>,
+        weights: &SharedWeights,
+        active: &[usize],
+        x_fixed: &[f64],
+    ) -> Result<Self, GameError> {
+        Ok(Self {
+            game,
+            asm: KktAssembly::new(structure, weights, active, x_fixed)?,
+        })
+    }
+
+    /// The KKT system of the whole game: every player active.
+    ///
+    /// # Errors
+    /// As [`KktSystem::new`].
+    pub fn full(
+        game: &'g G,
+        structure: &GameStructure<G::Key>,
+        weights: &SharedWeights,
+    ) -> Result<Self, GameError> {
+        let all: Vec<usize> = (0..structure.players.len()).collect();
+        let zeros = vec![0.0; structure.num_vars()];
+        Self::new(game, structure, weights, &all, &zeros)
+    }
+
+    /// The KKT system of `player`'s own problem with the other players held
+    /// at `x` (length `num_vars`): the best-response problem.
+    ///
+    /// # Errors
+    /// As [`KktSystem::new`].
+    pub fn best_response(
+        game: &'g G,
+        structure: &GameStructure<G::Key>,
+        player: usize,
+        x: &[f64],
+    ) -> Result<Self, GameError> {
+        let weights = SharedWeights::normalized(structure);
+        Self::new(game, structure, &weights, &[player], x)
+    }
+
+    #[allow(dead_code)] // used by the game solver
+    pub(crate) fn from_assembly(game: &'g G, asm: KktAssembly<G::Key>) -> Self {
+        Self { game, asm }
+    }
+
+    #[allow(dead_code)] // used by the game solver
+    pub(crate) fn into_assembly(self) -> KktAssembly<G::Key> {
+        self.asm
+    }
+
+    /// The game this system evaluates.
+    pub fn game(&self) -> &'g G {
+        self.game
+    }
+
+    /// Where everything lives in `z`.
+    pub fn layout(&self) -> &KktLayout {
+        &self.asm.layout
+    }
+
+    /// Replaces the shared weights (the pattern does not change).
+    ///
+    /// # Errors
+    /// [`GameError::LengthMismatch`] if the weights do not fit the game.
+    pub fn set_weights(&mut self, weights: &SharedWeights) -> Result<(), GameError> {
+        self.asm.set_weights(weights)
+    }
+
+    /// Replaces the values at which inactive players' variables are held.
+    ///
+    /// # Errors
+    /// Length and non-finite errors as in [`KktSystem::new`].
+    pub fn set_fixed_primal(&mut self, x: &[f64]) -> Result<(), GameError> {
+        self.asm.set_fixed_primal(x)
+    }
+
+    /// The full primal vector `x` (length `num_vars`) of `z`: active players'
+    /// variables from `z`, the others' from the fixed values.
+    ///
+    /// # Panics
+    /// If `z.len() != dim()`.
+    pub fn full_primal(&self, z: &[f64]) -> Vec<f64> {
+        assert_eq!(z.len(), self.asm.layout.dim(), "z length");
+        let mut x = self.asm.x_full.clone();
+        for (zi, &zv) in self.asm.layout.primal(z).iter().enumerate() {
+            x[self.asm.layout.var_of_z(zi).expect("primal entry")] = zv;
+        }
+        x
+    }
+
+    /// The actual shared multipliers `A_i sigma` of every player, one vector
+    /// per player over all shared rows of the game (zero for rows not in this
+    /// system). With one active player they equal `sigma`.
+    ///
+    /// # Panics
+    /// If `z.len() != dim()`.
+    pub fn actual_shared_multipliers(&self, z: &[f64]) -> Vec<Vec<f64>> {
+        assert_eq!(z.len(), self.asm.layout.dim(), "z length");
+        let m = self.asm.num_shared;
+        let sigma = self.asm.layout.sigma(z);
+        (0..self.asm.num_players)
+            .map(|p| {
+                let mut actual = vec![0.0; m];
+                for (k, &r) in self.asm.layout.sigma_shared_rows().iter().enumerate() {
+                    actual[r] = self.asm.weights[p * m + r] * sigma[k];
+                }
+                actual
+            })
+            .collect()
+    }
+
+    /// Every player's cost at the full primal point `x` (sum of its cost
+    /// elements, evaluated for values only).
+    ///
+    /// # Errors
+    /// [`GameError::LengthMismatch`] for a wrong length,
+    /// [`GameError::NonFiniteElement`] if a cost term is not finite.
+    pub fn player_costs(&mut self, x: &[f64]) -> Result<Vec<f64>, GameError> {
+        self.asm.player_costs(self.game, x)
+    }
+
+    /// A cold start: primal variables at zero projected onto their bounds,
+    /// multipliers zero.
+    pub fn cold_start(&self) -> Vec<f64> {
+        (0..self.asm.layout.dim())
+            .map(|i| 0.0f64.clamp(self.asm.lower[i], self.asm.upper[i]))
+            .collect()
+    }
+
+    /// A start from a full primal point `x` (length `num_vars`): the active
+    /// players' variables projected onto their bounds, multipliers zero.
+    ///
+    /// # Errors
+    /// [`GameError::LengthMismatch`] or [`GameError::NonFiniteInput`].
+    pub fn start_from_primal(&self, x: &[f64]) -> Result<Vec<f64>, GameError> {
+        let layout = &self.asm.layout;
+        check_finite("primal start", x, layout.num_vars())?;
+        let mut z = self.cold_start();
+        for zi in layout.primal_range() {
+            let v = layout.var_of_z(zi).expect("primal entry");
+            z[zi] = x[v].clamp(self.asm.lower[zi], self.asm.upper[zi]);
+        }
+        Ok(z)
+    }
+
+    /// The natural residual `|z - mid(l, u, z - F(z))|_inf` of the system at `z`.
+    ///
+    /// # Panics
+    /// If `z.len() != dim()`.
+    pub fn natural_residual(&mut self, z: &[f64]) -> f64 {
+        let mut f = vec![0.0; self.asm.layout.dim()];
+        self.residual(z, &mut f);
+        natural_residual(&self.asm.lower, &self.asm.upper, z, &f)
+    }
+
+    /// The label and output of the first element that failed to evaluate in
+    /// the last call of [`Mcp::residual`] or [`Mcp::residual_and_jacobian`].
+    pub fn last_element_error(&self) -> Option<(&str, usize)> {
+        self.asm
+            .last_error
+            .map(|(e, c)| (self.asm.labels[e].as_str(), c))
+    }
+}
+
+pub(crate) fn check_finite(
+    what: &'static str,
+    v: &[f64],
+    expected: usize,
+) -> Result<(), GameError> {
+    if v.len() != expected {
+        return Err(GameError::LengthMismatch {
+            what,
+            expected,
+            found: v.len(),
+        });
+    }
+    match v.iter().position(|x| !x.is_finite()) {
+        Some(index) => Err(GameError::NonFiniteInput { what, index }),
+        None => Ok(()),
+    }
+}
+
+impl<G: Game> Mcp for KktSystem<'_, G> {
+    fn dim(&self) -> usize {
+        self.asm.layout.dim()
+    }
+
+    fn lower(&self) -> &[f64] {
+        &self.asm.lower
+    }
+
+    fn upper(&self) -> &[f64] {
+        &self.asm.upper
+    }
+
+    fn pattern(&self) -> &JacobianPattern {
+        &self.asm.pattern
+    }
+
+    fn residual(&mut self, z: &[f64], f: &mut [f64]) {
+        self.asm.assemble(self.game, z, f, None);
+    }
+
+    fn residual_and_jacobian(&mut self, z: &[f64], f: &mut [f64], jac: &mut [f64]) {
+        self.asm.assemble(self.game, z, f, Some(jac));
+    }
+}
