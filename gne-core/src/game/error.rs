@@ -1,6 +1,7 @@
 //! Errors of the game layer.
 
 use crate::mcp::McpError;
+use crate::solver::SolverError;
 
 /// What went wrong when building or solving a game.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -75,6 +76,6 @@ pub enum GameError {
     Mcp(#[from] McpError),
     /// The MCP solver refused the problem (not a failure to converge: that is
     /// reported in the solution's status).
-    #[error("the MCP solver failed: {0}")]
-    Solver(String),
+    #[error("the MCP solver refused the problem: {0}")]
+    Solver(#[from] SolverError),
 }

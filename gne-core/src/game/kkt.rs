@@ -87,7 +87,7 @@ pub(crate) struct KktAssembly<K> {
 }
 
 impl<K: Clone> KktAssembly<K> {
-    fn new(
+    pub(crate) fn new(
         structure: &GameStructure<K>,
         weights: &SharedWeights,
         active: &[usize],
@@ -263,9 +263,32 @@ impl<K: Clone> KktAssembly<K> {
         Ok(asm)
     }
 
+    /// An empty stand-in, for moving an assembly in and out of a cache.
+    pub(crate) fn placeholder() -> Self {
+        Self {
+            layout: KktLayout::empty(),
+            plans: Vec::new(),
+            costs: Vec::new(),
+            labels: Vec::new(),
+            num_players: 0,
+            num_shared: 0,
+            lower: Vec::new(),
+            upper: Vec::new(),
+            pattern: JacobianPattern::dense(0),
+            weights: Vec::new(),
+            x_full: Vec::new(),
+            x_local: Vec::new(),
+            out: ElementOutput::new(0, 0),
+            last_error: None,
+        }
+    }
+
+    pub(crate) fn pattern(&self) -> &JacobianPattern {
+        &self.pattern
+    }
+
     /// Adopts new keys, labels and bounds from a structure with the same
     /// sparsity (checked by the caller with [`GameStructure::same_sparsity`]).
-    #[allow(dead_code)] // used by the game solver
     pub(crate) fn refresh(&mut self, structure: &GameStructure<K>) {
         for plan in &mut self.plans {
             plan.key = structure.elements[plan.element].key.clone();
@@ -566,12 +589,10 @@ impl<'g, G: Game> KktSystem<'g, G> {
         Self::new(game, structure, &weights, &[player], x)
     }
 
-    #[allow(dead_code)] // used by the game solver
     pub(crate) fn from_assembly(game: &'g G, asm: KktAssembly<G::Key>) -> Self {
         Self { game, asm }
     }
 
-    #[allow(dead_code)] // used by the game solver
     pub(crate) fn into_assembly(self) -> KktAssembly<G::Key> {
         self.asm
     }

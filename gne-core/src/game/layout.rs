@@ -212,6 +212,27 @@ impl KktLayout {
         })
     }
 
+    pub(crate) fn empty() -> Self {
+        Self {
+            num_vars: 0,
+            active: Vec::new(),
+            active_list: Vec::new(),
+            var_z: Vec::new(),
+            z_var: Vec::new(),
+            player_primal: Vec::new(),
+            player_mu: Vec::new(),
+            player_lambda: Vec::new(),
+            mu_start: 0,
+            lambda_start: 0,
+            sigma_start: 0,
+            dim: 0,
+            mult_origin: Vec::new(),
+            sigma_rows: Vec::new(),
+            element_mult: Vec::new(),
+            element_shared_row: Vec::new(),
+        }
+    }
+
     /// Dimension of `z`.
     pub fn dim(&self) -> usize {
         self.dim

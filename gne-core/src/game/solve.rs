@@ -1,0 +1,239 @@
+//! Solving a game: its KKT system built once per structure, the MCP solver
+//! (and its sparse symbolic analysis) reused across solves with new
+//! parameters, weights and warm starts.
+
+use crate::solver::{Solver, SolverSettings};
+
+use super::kkt::KktAssembly;
+use super::{Game, GameError, GameSolution, GameStructure, KktSystem, SharedWeights};
+
+/// Where a solve starts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Start<'a> {
+    /// Primal variables at zero projected onto their bounds, multipliers zero.
+    Cold,
+    /// A full primal point `x` (length `num_vars`), projected onto the
+    /// bounds; multipliers zero.
+    Primal(&'a [f64]),
+    /// A full KKT vector `z` of the same structure, e.g.
+    /// [`GameSolution::z`] of a previous solve.
+    Full(&'a [f64]),
+}
+
+/// Settings of a [`GameSolver`].
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct GameSolverSettings {
+    /// Settings of the MCP solver. Default: [`SolverSettings::default`]
+    /// (natural residual `1e-8`, 100 iterations).
+    pub solver: SolverSettings,
+}
+
+impl Default for GameSolverSettings {
+    fn default() -> Self {
+        Self {
+            solver: SolverSettings::default(),
+        }
+    }
+}
+
+struct Cache<K> {
+    structure: GameStructure<K>,
+    asm: KktAssembly<K>,
+    solver: Solver,
+}
+
+/// Solves a game for given shared weights, keeping the KKT assembly and the
+/// solver's symbolic analysis across solves.
+///
+/// Parameters live in the game value: change them through
+/// [`GameSolver::game_mut`] and solve again. Each solve asks the game for its
+/// structure; if the sparsity is unchanged (same players and elements, as in
+/// closed-loop control with new initial states), the KKT assembly and the
+/// solver are reused and only keys and bounds are refreshed; otherwise both
+/// are rebuilt ([`GameSolver::rebuilds`] counts this).
+///
+/// ```ignore
+/// let mut solver = GameSolver::new(game);
+/// let weights = SharedWeights::per_player(&solver.structure()?.clone(), &[1.0, 0.05])?;
+/// let first = solver.solve(&weights, Start::Cold)?;
+/// solver.game_mut().x0 = new_state;
+/// let next = solver.solve(&weights, Start::Full(first.z()))?;
+/// ```
+pub struct GameSolver<G: Game> {
+    game: G,
+    settings: GameSolverSettings,
+    cache: Option<Cache<G::Key>>,
+    rebuilds: usize,
+}
+
+impl<G: Game> GameSolver<G> {
+    /// A solver for `game` with default settings.
+    pub fn new(game: G) -> Self {
+        Self::with_settings(game, GameSolverSettings::default())
+    }
+
+    /// A solver for `game` with `settings`.
+    pub fn with_settings(game: G, settings: GameSolverSettings) -> Self {
+        Self {
+            game,
+            settings,
+            cache: None,
+            rebuilds: 0,
+        }
+    }
+
+    /// The game.
+    pub fn game(&self) -> &G {
+        &self.game
+    }
+
+    /// The game, to change its parameters before the next solve.
+    pub fn game_mut(&mut self) -> &mut G {
+        &mut self.game
+    }
+
+    /// Gives the game back.
+    pub fn into_game(self) -> G {
+        self.game
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &GameSolverSettings {
+        &self.settings
+    }
+
+    /// Mutable settings (used from the next solve on).
+    pub fn settings_mut(&mut self) -> &mut GameSolverSettings {
+        &mut self.settings
+    }
+
+    /// How many times the KKT assembly and the solver were built (once, plus
+    /// once per change of sparsity).
+    pub fn rebuilds(&self) -> usize {
+        self.rebuilds
+    }
+
+    /// The game's structure for its current parameters (refreshing the cache).
+    ///
+    /// # Errors
+    /// Errors of [`Game::structure`], [`GameStructure::validate`], or of
+    /// building the solver.
+    pub fn structure(&mut self) -> Result<&GameStructure<G::Key>, GameError> {
+        self.refresh()?;
+        Ok(&self.cache.as_ref().expect("refreshed").structure)
+    }
+
+    /// The KKT system of the whole game for its current parameters, to
+    /// inspect its layout or evaluate it.
+    ///
+    /// # Errors
+    /// As [`GameSolver::structure`], and weight shape errors.
+    pub fn kkt_system(&mut self, weights: &SharedWeights) -> Result<KktSystem<'_, G>, GameError> {
+        self.refresh()?;
+        let cache = self.cache.as_ref().expect("refreshed");
+        let mut asm = cache.asm.clone();
+        asm.set_weights(weights)?;
+        Ok(KktSystem::from_assembly(&self.game, asm))
+    }
+
+    fn refresh(&mut self) -> Result<(), GameError> {
+        let structure = self.game.structure()?;
+        structure.validate()?;
+        if let Some(cache) = self.cache.as_mut() {
+            if cache.structure.same_sparsity(&structure) {
+                cache.asm.refresh(&structure);
+                cache.structure = structure;
+                return Ok(());
+            }
+        }
+        let all: Vec<usize> = (0..structure.players.len()).collect();
+        let zeros = vec![0.0; structure.num_vars()];
+        let weights = SharedWeights::normalized(&structure);
+        let asm = KktAssembly::new(&structure, &weights, &all, &zeros)?;
+        let solver = Solver::new(asm.pattern(), self.settings.solver.clone())?;
+        self.cache = Some(Cache {
+            structure,
+            asm,
+            solver,
+        });
+        self.rebuilds += 1;
+        Ok(())
+    }
+
+    /// Solves the game with shared weights `weights` from `start`.
+    ///
+    /// A solve that does not converge is not an error: the solution's
+    /// [`report`](GameSolution::report) says how it ended.
+    ///
+    /// # Errors
+    /// Structure errors, weights that do not fit the game, a start of the
+    /// wrong length or with non-finite entries, invalid solver settings.
+    pub fn solve(
+        &mut self,
+        weights: &SharedWeights,
+        start: Start<'_>,
+    ) -> Result<GameSolution, GameError> {
+        self.refresh()?;
+        let mut cache = self.cache.take().expect("refreshed");
+        let result = Self::solve_cached(&self.game, &self.settings, &mut cache, weights, start);
+        self.cache = Some(cache);
+        result
+    }
+
+    fn solve_cached(
+        game: &G,
+        settings: &GameSolverSettings,
+        cache: &mut Cache<G::Key>,
+        weights: &SharedWeights,
+        start: Start<'_>,
+    ) -> Result<GameSolution, GameError> {
+        weights.check_shape(&cache.structure)?;
+        cache.asm.set_weights(weights)?;
+        cache.solver.settings_mut().clone_from(&settings.solver);
+        // Move the assembly into a system borrowing the game, and back.
+        let asm = std::mem::replace(&mut cache.asm, KktAssembly::placeholder());
+        let mut system = KktSystem::from_assembly(game, asm);
+        let outcome = (|| {
+            let z0 = match start {
+                Start::Cold => system.cold_start(),
+                Start::Primal(x) => system.start_from_primal(x)?,
+                Start::Full(z) => {
+                    super::kkt::check_finite("full start z", z, system.layout().dim())?;
+                    z.to_vec()
+                }
+            };
+            let report = cache.solver.solve(&mut system, &z0)?;
+            let x = system.full_primal(&report.z);
+            let costs = system
+                .player_costs(&x)
+                .unwrap_or_else(|_| vec![f64::NAN; cache.structure.players.len()]);
+            let shared = system.actual_shared_multipliers(&report.z);
+            Ok(GameSolution::new(
+                report,
+                weights.clone(),
+                x,
+                shared,
+                costs,
+                cache.structure.players.clone(),
+                cache.structure.blocks.clone(),
+                system.layout().clone(),
+            ))
+        })();
+        cache.asm = system.into_assembly();
+        outcome
+    }
+}
+
+/// Solves `game` once from `start` (a convenience for one-off solves; use a
+/// [`GameSolver`] to solve the same structure repeatedly).
+///
+/// # Errors
+/// As [`GameSolver::solve`].
+pub fn solve_game<G: Game>(
+    game: &G,
+    weights: &SharedWeights,
+    start: Start<'_>,
+    settings: &GameSolverSettings,
+) -> Result<GameSolution, GameError> {
+    GameSolver::with_settings(game, settings.clone()).solve(weights, start)
+}
