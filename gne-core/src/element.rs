@@ -132,7 +132,9 @@ impl ElementOutput {
         for c in 0..m {
             let mut ok = self.values[c].is_finite();
             if order != DerivativeOrder::Value {
-                ok &= self.jacobian[c * k..(c + 1) * k].iter().all(|v| v.is_finite());
+                ok &= self.jacobian[c * k..(c + 1) * k]
+                    .iter()
+                    .all(|v| v.is_finite());
             }
             if order == DerivativeOrder::Hessian {
                 ok &= self.hessians[c * k * k..(c + 1) * k * k]
@@ -165,7 +167,10 @@ pub fn evaluate<const K: usize, const M: usize, E: ElementFn<K, M>>(
     out: &mut ElementOutput,
 ) -> Result<(), NonFiniteElement> {
     assert_eq!(x.len(), K, "element expects {K} variables");
-    assert!(out.fits(K, M), "element output buffer too small for {K} vars, {M} outputs");
+    assert!(
+        out.fits(K, M),
+        "element output buffer too small for {K} vars, {M} outputs"
+    );
     out.vars = K;
     out.outputs = M;
     match order {
@@ -242,7 +247,11 @@ mod tests {
         assert!((out.value(0) - (x * x * y + z)).abs() < 1e-14);
         assert!((out.value(1) - (e - y)).abs() < 1e-14);
         let jac = [[2.0 * x * y, x * x, 1.0], [z * e, -1.0, x * e]];
-        let h0 = [[2.0 * y, 2.0 * x, 0.0], [2.0 * x, 0.0, 0.0], [0.0, 0.0, 0.0]];
+        let h0 = [
+            [2.0 * y, 2.0 * x, 0.0],
+            [2.0 * x, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+        ];
         let h1 = [
             [z * z * e, 0.0, e + x * z * e],
             [0.0, 0.0, 0.0],

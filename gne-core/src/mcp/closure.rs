@@ -53,7 +53,13 @@ where
                 found: pattern.dim(),
             });
         }
-        Ok(Self { lower, upper, pattern, residual, jacobian })
+        Ok(Self {
+            lower,
+            upper,
+            pattern,
+            residual,
+            jacobian,
+        })
     }
 }
 

@@ -21,7 +21,9 @@ pub enum McpError {
         index: usize,
     },
     /// `lower > upper`, or a lower bound of `+inf` / upper bound of `-inf`.
-    #[error("bounds of variable {index} are empty: lower {lower} > upper {upper} (or infinite on the wrong side)")]
+    #[error(
+        "bounds of variable {index} are empty: lower {lower} > upper {upper} (or infinite on the wrong side)"
+    )]
     InvertedBounds {
         /// Index of the variable.
         index: usize,

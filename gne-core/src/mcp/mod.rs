@@ -57,10 +57,18 @@ pub fn validate_bounds(lower: &[f64], upper: &[f64]) -> Result<(), McpError> {
             return Err(McpError::NanBound { index: i });
         }
         if l > u {
-            return Err(McpError::InvertedBounds { index: i, lower: l, upper: u });
+            return Err(McpError::InvertedBounds {
+                index: i,
+                lower: l,
+                upper: u,
+            });
         }
         if l == f64::INFINITY || u == f64::NEG_INFINITY {
-            return Err(McpError::InvertedBounds { index: i, lower: l, upper: u });
+            return Err(McpError::InvertedBounds {
+                index: i,
+                lower: l,
+                upper: u,
+            });
         }
     }
     Ok(())

@@ -73,7 +73,11 @@ impl JacobianPattern {
             col_ptrs[j + 1] += col_ptrs[j];
         }
         let row_indices = entries.iter().map(|&(_, row)| row).collect();
-        Self { n, col_ptrs, row_indices }
+        Self {
+            n,
+            col_ptrs,
+            row_indices,
+        }
     }
 
     /// The dense pattern of an `n x n` matrix (for small hand-written problems).
@@ -133,7 +137,11 @@ mod tests {
     fn rejects_out_of_range_and_duplicates() {
         assert_eq!(
             JacobianPattern::from_entries(2, &[(0, 2)]),
-            Err(McpError::PatternIndexOutOfRange { row: 0, col: 2, n: 2 })
+            Err(McpError::PatternIndexOutOfRange {
+                row: 0,
+                col: 2,
+                n: 2
+            })
         );
         assert_eq!(
             JacobianPattern::from_entries(3, &[(1, 2), (0, 0), (1, 2)]),
