@@ -1,1 +1,127 @@
-//! plot (in progress).
+//! Figures as SVG files, drawn with plotters' SVG backend (no system fonts:
+//! the SVG backend writes text as `<text>` elements and lets the viewer pick
+//! the font, so labels render without any font file).
+//!
+//! Each figure is a plain data struct that a caller fills (a sweep, a study,
+//! a race) and renders with [`Figure::render_svg`] or [`Figure::write_svg`]:
+//!
+//! - [`TrajectoryFigure`]: a track with the trajectories of both cars, one
+//!   colour per `alpha`;
+//! - [`MonteCarloFigure`]: the paper's figure 4, each race's ego start point
+//!   green (win) or red (loss), one panel per scenario;
+//! - [`WinRateFigure`]: win rate against `alpha` with interval bars, one
+//!   series per race length;
+//! - [`CostFigure`]: both cars' costs against `alpha`, coloured by branch,
+//!   the normalized solution marked;
+//! - [`ProfileFigure`]: speed and steering over the horizon for several
+//!   `alpha`.
+//!
+//! Colours: `alpha = 1` (the normalized GNE) is black; other `alpha` run from
+//! red (small: car 2 aggressive) to cyan (large: car 1 aggressive), as in the
+//! paper's figures.
+//!
+//! ```
+//! use gne_examples::plot::{Figure, WinRateFigure, WinRatePoint, WinRateSeries};
+//!
+//! let figure = WinRateFigure {
+//!     title: "ego win rate".into(),
+//!     series: vec![WinRateSeries {
+//!         label: "2 s".into(),
+//!         points: vec![
+//!             WinRatePoint { alpha: 0.05, rate: 0.54, ci95: [0.44, 0.64] },
+//!             WinRatePoint { alpha: 1.0, rate: 0.43, ci95: [0.34, 0.53] },
+//!         ],
+//!     }],
+//! };
+//! let svg = figure.render_svg().unwrap();
+//! assert!(svg.starts_with("<svg") && svg.contains("2 s"));
+//! ```
+
+mod costs;
+mod profiles;
+mod style;
+mod track_figures;
+mod win_rate;
+
+use std::path::Path;
+
+use thiserror::Error;
+
+pub use costs::{CostFigure, CostPoint};
+pub use profiles::{HorizonProfile, ProfileFigure};
+pub use style::{
+    AXIS_COLOUR, AlphaColours, CENTERLINE_COLOUR, EDGE_COLOUR, LOSS_COLOUR, NORMALIZED_COLOUR,
+    WIN_COLOUR, series_colour,
+};
+pub use track_figures::{
+    MonteCarloFigure, MonteCarloPanel, StartPoint, TrackOutline, TrajectoryFigure, TrajectoryLine,
+};
+pub use win_rate::{WinRateFigure, WinRatePoint, WinRateSeries};
+
+/// Why a figure could not be drawn or written.
+#[derive(Debug, Error)]
+pub enum PlotError {
+    /// The figure's data hold a value that cannot be drawn.
+    #[error("cannot plot {what}: {reason}")]
+    InvalidData {
+        /// Which datum (e.g. "trajectory 2, point 5").
+        what: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// plotters failed while drawing.
+    #[error("drawing failed: {0}")]
+    Draw(String),
+    /// The SVG file could not be written.
+    #[error("cannot write the figure to {path}: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+}
+
+/// A figure that renders to SVG text.
+pub trait Figure {
+    /// The figure as a complete SVG document.
+    fn render_svg(&self) -> Result<String, PlotError>;
+
+    /// Render the figure and write it to `path` (parent directories must
+    /// exist).
+    fn write_svg(&self, path: &Path) -> Result<(), PlotError> {
+        let svg = self.render_svg()?;
+        std::fs::write(path, svg).map_err(|source| PlotError::Io {
+            path: path.display().to_string(),
+            source,
+        })
+    }
+}
+
+/// A plotters error as a [`PlotError`].
+fn draw_error<E: std::fmt::Display>(error: E) -> PlotError {
+    PlotError::Draw(error.to_string())
+}
+
+/// Fails unless every value is finite.
+fn check_finite(what: impl Fn() -> String, values: &[f64]) -> Result<(), PlotError> {
+    match values.iter().find(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(v) => Err(PlotError::InvalidData {
+            what: what(),
+            reason: format!("value {v} is not finite"),
+        }),
+    }
+}
+
+/// Fails unless `alpha` can sit on a log axis.
+fn check_alpha(what: impl Fn() -> String, alpha: f64) -> Result<(), PlotError> {
+    if alpha.is_finite() && alpha > 0.0 {
+        Ok(())
+    } else {
+        Err(PlotError::InvalidData {
+            what: what(),
+            reason: format!("alpha = {alpha} must be finite and positive (it is on a log axis)"),
+        })
+    }
+}

@@ -1,0 +1,128 @@
+//! Both cars' costs against `alpha` (log axis), coloured by solution branch,
+//! with the normalized solution marked.
+
+use plotters::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::style::{
+    AXIS_COLOUR, GRID_COLOUR, NORMALIZED_COLOUR, linear_range, log_range, log_tick_label,
+    series_colour,
+};
+use super::{Figure, PlotError, check_alpha, check_finite, draw_error};
+
+/// The costs of one equilibrium.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CostPoint {
+    /// The `alpha` it was computed at.
+    pub alpha: f64,
+    /// `[J_1, J_2]`.
+    pub costs: [f64; 2],
+    /// Which family of solutions it belongs to (picks the colour).
+    pub branch: usize,
+}
+
+/// Two panels, car 1's and car 2's cost against `alpha`; a point per
+/// equilibrium coloured by branch, and the normalized solution (`alpha = 1`)
+/// as a black cross.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct CostFigure {
+    /// Caption prefix of both panels.
+    pub title: String,
+    /// The equilibria.
+    pub points: Vec<CostPoint>,
+    /// `[J_1, J_2]` of the normalized solution, if known.
+    pub normalized: Option<[f64; 2]>,
+}
+
+impl Figure for CostFigure {
+    fn render_svg(&self) -> Result<String, PlotError> {
+        for (k, p) in self.points.iter().enumerate() {
+            check_alpha(|| format!("cost point {k}"), p.alpha)?;
+            check_finite(|| format!("cost point {k}"), &p.costs)?;
+        }
+        if let Some(n) = &self.normalized {
+            check_finite(|| "normalized costs".to_string(), n)?;
+        }
+        let mut branches: Vec<usize> = self.points.iter().map(|p| p.branch).collect();
+        branches.sort_unstable();
+        branches.dedup();
+        let x_range = log_range(
+            self.points
+                .iter()
+                .map(|p| p.alpha)
+                .chain(self.normalized.map(|_| 1.0)),
+        );
+
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, (1000, 450)).into_drawing_area();
+            root.fill(&WHITE).map_err(draw_error)?;
+            let panels = root.split_evenly((1, 2));
+            for (car, area) in panels.iter().enumerate() {
+                let y_range = linear_range(
+                    self.points
+                        .iter()
+                        .map(|p| p.costs[car])
+                        .chain(self.normalized.map(|n| n[car])),
+                );
+                let mut chart = ChartBuilder::on(area)
+                    .caption(
+                        format!("{}: cost of car {}", self.title, car + 1),
+                        ("sans-serif", 18),
+                    )
+                    .margin(10)
+                    .x_label_area_size(40)
+                    .y_label_area_size(55)
+                    .build_cartesian_2d(x_range.clone().log_scale(), y_range)
+                    .map_err(draw_error)?;
+                chart
+                    .configure_mesh()
+                    .axis_style(AXIS_COLOUR)
+                    .light_line_style(GRID_COLOUR)
+                    .bold_line_style(GRID_COLOUR)
+                    .x_labels(12)
+                    .x_label_formatter(&log_tick_label)
+                    .x_desc("alpha")
+                    .y_desc(format!("J_{}", car + 1))
+                    .draw()
+                    .map_err(draw_error)?;
+                for &branch in &branches {
+                    let colour = series_colour(branch);
+                    chart
+                        .draw_series(
+                            self.points
+                                .iter()
+                                .filter(|p| p.branch == branch)
+                                .map(|p| Circle::new((p.alpha, p.costs[car]), 4, colour.filled())),
+                        )
+                        .map_err(draw_error)?
+                        .label(format!("branch {branch}"))
+                        .legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
+                }
+                if let Some(n) = self.normalized {
+                    chart
+                        .draw_series(std::iter::once(Cross::new(
+                            (1.0, n[car]),
+                            8,
+                            NORMALIZED_COLOUR.stroke_width(3),
+                        )))
+                        .map_err(draw_error)?
+                        .label("normalized (alpha = 1)")
+                        .legend(|(x, y)| {
+                            Cross::new((x + 10, y), 5, NORMALIZED_COLOUR.stroke_width(2))
+                        });
+                }
+                if !branches.is_empty() || self.normalized.is_some() {
+                    chart
+                        .configure_series_labels()
+                        .background_style(WHITE.mix(0.85))
+                        .border_style(AXIS_COLOUR)
+                        .draw()
+                        .map_err(draw_error)?;
+                }
+            }
+            root.present().map_err(draw_error)?;
+        }
+        Ok(svg)
+    }
+}
