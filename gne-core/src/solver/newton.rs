@@ -269,7 +269,11 @@ impl Solver {
                 if self.matrix.factor_and_solve(&mut w.direction).is_ok() {
                     let slope = dot(&w.gradient, &w.direction);
                     let size = norm2(&w.direction);
-                    if slope <= -settings.descent_rho * size.powf(settings.descent_power) {
+                    let absolute =
+                        slope <= -settings.descent_rho * size.powf(settings.descent_power);
+                    let angle = settings.descent_angle > 0.0
+                        && slope <= -settings.descent_angle * norm2(&w.gradient) * size;
+                    if absolute || angle {
                         step_kind = StepKind::Newton;
                         break;
                     }

@@ -72,13 +72,20 @@ pub struct SolverSettings {
     /// merit of the last `nonmonotone_memory` iterates (Grippo, Lampariello,
     /// Lucidi). `1` is the classic monotone Armijo rule. Default `1`.
     pub nonmonotone_memory: usize,
-    /// The Newton direction `d` is used only if `grad psi' d <= -descent_rho |d|^descent_power`;
-    /// otherwise the solver regularises, then falls back to `-grad psi`.
-    /// Default `1e-8` (De Luca, Facchinei, Kanzow).
+    /// The Newton direction `d` is a sufficient descent direction if
+    /// `grad psi' d <= -descent_rho |d|^descent_power` (De Luca, Facchinei,
+    /// Kanzow) or if it passes the angle test of `descent_angle`; otherwise
+    /// the solver regularises, then falls back to `-grad psi`. Default `1e-8`.
     pub descent_rho: f64,
     /// Exponent `p > 2` of the descent test (rejects the huge steps of a
     /// nearly singular system). Default `2.1`.
     pub descent_power: f64,
+    /// Scale-invariant alternative to the test above: `d` is also accepted if
+    /// `grad psi' d <= -descent_angle |grad psi| |d|`. An exact Newton step
+    /// passes it unless `cond(H) > 1 / descent_angle`, whereas the absolute
+    /// test also rejects good steps when `F` is small in magnitude (e.g. near
+    /// a solution where `J` is singular). Default `1e-10`.
+    pub descent_angle: f64,
     /// First proximal regularisation `mu` in `(H + mu I) d = -Phi` after a
     /// singular, non-finite or non-descent Newton system. Default `1e-8`.
     pub regularization_initial: f64,
@@ -111,6 +118,7 @@ impl Default for SolverSettings {
             nonmonotone_memory: 1,
             descent_rho: 1e-8,
             descent_power: 2.1,
+            descent_angle: 1e-10,
             regularization_initial: 1e-8,
             regularization_increase: 100.0,
             regularization_decrease: 0.1,
@@ -163,6 +171,13 @@ impl SolverSettings {
                 "descent_power",
                 self.descent_power,
                 "finite and > 1 (2.1 is usual)",
+            );
+        }
+        if !(self.descent_angle >= 0.0 && self.descent_angle < 1.0) {
+            return bad(
+                "descent_angle",
+                self.descent_angle,
+                "in [0, 1) (0 disables the angle test)",
             );
         }
         if !positive(self.regularization_initial) {

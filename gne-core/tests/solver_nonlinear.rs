@@ -1,0 +1,362 @@
+//! Nonlinear MCPs with hand-derived solutions: every bound type, degenerate
+//! solutions (z on a bound with F = 0), and Jacobians that are singular at
+//! the solution or everywhere.
+
+mod solver_support;
+
+use gne_core::mcp::{ClosureMcp, JacobianPattern, Mcp};
+use gne_core::solver::{Reformulation, SolveReport, Solver, SolverSettings, StepKind};
+use solver_support::{jacobian_fd_error, natural_residual_independent};
+
+const INF: f64 = f64::INFINITY;
+
+fn solve_with<P: Mcp>(problem: &mut P, z0: &[f64], settings: SolverSettings) -> SolveReport {
+    let mut solver = Solver::new(problem.pattern(), settings).unwrap();
+    solver.solve(problem, z0).unwrap()
+}
+
+fn all_settings() -> Vec<SolverSettings> {
+    let base = SolverSettings {
+        record_log: true,
+        ..Default::default()
+    };
+    vec![
+        base.clone(),
+        SolverSettings {
+            reformulation: Reformulation::PenalizedFischerBurmeister { lambda: 0.95 },
+            ..base.clone()
+        },
+        SolverSettings {
+            nonmonotone_memory: 5,
+            ..base
+        },
+    ]
+}
+
+/// One variable of each bound type, coupled through z0:
+/// - z0 free: F0 = z0^3 + z0 - 2, so z0 = 1;
+/// - z1 >= 0: F1 = exp(z1) + z0 - 1 > 0, so z1 = 0 (F1 = 1);
+/// - z2 <= 2: F2 = z2 - 3 + 0.1 z0 (z0 = 1: F2 = z2 - 2.9 < 0 on z2 <= 2), so z2 = 2, F2 = -0.9;
+/// - -1 <= z3 <= 1: F3 = sin(z3) - 0.5 z0, so z3 = pi/6 (interior);
+/// - z4 fixed at 0.7: F4 = z4^2 + z0 (anything).
+fn every_bound_type() -> ClosureMcp<impl FnMut(&[f64], &mut [f64]), impl FnMut(&[f64], &mut [f64])>
+{
+    let entries = [
+        (0, 0),
+        (1, 0),
+        (1, 1),
+        (2, 0),
+        (2, 2),
+        (3, 0),
+        (3, 3),
+        (4, 0),
+        (4, 4),
+    ];
+    let pattern = JacobianPattern::from_entries(5, &entries).unwrap();
+    let p = pattern.clone();
+    ClosureMcp::new(
+        vec![-INF, 0.0, -INF, -1.0, 0.7],
+        vec![INF, INF, 2.0, 1.0, 0.7],
+        pattern,
+        |z: &[f64], f: &mut [f64]| {
+            f[0] = z[0].powi(3) + z[0] - 2.0;
+            f[1] = z[1].exp() + z[0] - 1.0;
+            f[2] = z[2] - 3.0 + 0.1 * z[0];
+            f[3] = z[3].sin() - 0.5 * z[0];
+            f[4] = z[4] * z[4] + z[0];
+        },
+        move |z: &[f64], jac: &mut [f64]| {
+            let mut set = |r, c, v| jac[p.position(r, c).unwrap()] = v;
+            set(0, 0, 3.0 * z[0] * z[0] + 1.0);
+            set(1, 0, 1.0);
+            set(1, 1, z[1].exp());
+            set(2, 0, 0.1);
+            set(2, 2, 1.0);
+            set(3, 0, -0.5);
+            set(3, 3, z[3].cos());
+            set(4, 0, 1.0);
+            set(4, 4, 2.0 * z[4]);
+        },
+    )
+    .unwrap()
+}
+
+#[test]
+fn every_bound_type_reaches_the_hand_derived_solution() {
+    let expected = [1.0, 0.0, 2.0, std::f64::consts::FRAC_PI_6, 0.7];
+    let starts: [&[f64]; 3] = [
+        &[0.0; 5],
+        &[5.0, 3.0, -4.0, 0.9, 0.0],
+        &[-3.0, -1.0, 10.0, -5.0, 100.0],
+    ];
+    for settings in all_settings() {
+        for z0 in starts {
+            let mut problem = every_bound_type();
+            assert!(jacobian_fd_error(&mut problem, &[0.3, 0.2, 1.1, 0.4, 0.7]) < 1e-6);
+            let report = solve_with(&mut problem, z0, settings.clone());
+            assert!(
+                report.is_solved(),
+                "{:?} from {z0:?}: {:?}",
+                settings.reformulation,
+                report.status
+            );
+            for (i, (&z, &e)) in report.z.iter().zip(&expected).enumerate() {
+                assert!((z - e).abs() < 1e-8, "z[{i}] = {z}, expected {e}");
+            }
+            assert!((report.f[1] - 1.0).abs() < 1e-7 && (report.f[2] + 0.9).abs() < 1e-7);
+            let r = natural_residual_independent(
+                problem.lower(),
+                problem.upper(),
+                &report.z,
+                &report.f,
+            );
+            assert!(r <= 1e-8);
+        }
+    }
+}
+
+/// A solution where every bounded variable sits on a bound with F = 0:
+/// - z0 >= 0: F0 = z0 + z1 - 1 + z0^2, z1 free: F1 = 2 (z1 - 1) + z0 → z = (0, 1), F0 = 0;
+/// - z2 <= 3: F2 = (z2 - 3) + (z1 - 1)^3 → z2 = 3, F2 = 0;
+/// - -1 <= z3 <= 2: F3 = exp(z3 + 1) - 1 → z3 = -1 (lower), F3 = 0;
+/// - -1 <= z4 <= 2: F4 = tanh(z4 - 2) → z4 = 2 (upper), F4 = 0.
+///
+/// The Jacobian is a P-matrix on the box, so the solution is unique.
+fn degenerate_problem() -> ClosureMcp<impl FnMut(&[f64], &mut [f64]), impl FnMut(&[f64], &mut [f64])>
+{
+    let entries = [
+        (0, 0),
+        (0, 1),
+        (1, 0),
+        (1, 1),
+        (2, 1),
+        (2, 2),
+        (3, 3),
+        (4, 4),
+    ];
+    let pattern = JacobianPattern::from_entries(5, &entries).unwrap();
+    let p = pattern.clone();
+    ClosureMcp::new(
+        vec![0.0, -INF, -INF, -1.0, -1.0],
+        vec![INF, INF, 3.0, 2.0, 2.0],
+        pattern,
+        |z: &[f64], f: &mut [f64]| {
+            f[0] = z[0] + z[1] - 1.0 + z[0] * z[0];
+            f[1] = 2.0 * (z[1] - 1.0) + z[0];
+            f[2] = (z[2] - 3.0) + (z[1] - 1.0).powi(3);
+            f[3] = (z[3] + 1.0).exp() - 1.0;
+            f[4] = (z[4] - 2.0).tanh();
+        },
+        move |z: &[f64], jac: &mut [f64]| {
+            let mut set = |r, c, v| jac[p.position(r, c).unwrap()] = v;
+            set(0, 0, 1.0 + 2.0 * z[0]);
+            set(0, 1, 1.0);
+            set(1, 0, 1.0);
+            set(1, 1, 2.0);
+            set(2, 1, 3.0 * (z[1] - 1.0).powi(2));
+            set(2, 2, 1.0);
+            set(3, 3, (z[3] + 1.0).exp());
+            set(4, 4, 1.0 - (z[4] - 2.0).tanh().powi(2));
+        },
+    )
+    .unwrap()
+}
+
+#[test]
+fn degenerate_solutions_on_every_kind_of_bound() {
+    let expected = [0.0, 1.0, 3.0, -1.0, 2.0];
+    // The second start puts z3 and z4 exactly on their kinks (bound and F = 0)
+    // while the rest is far from the solution, so the kink rows are used.
+    let starts: [&[f64]; 3] = [
+        &[2.0, -2.0, 0.0, 1.0, 0.0],
+        &[0.0, 0.0, 5.0, -1.0, 2.0],
+        &[10.0; 5],
+    ];
+    for settings in all_settings() {
+        for z0 in starts {
+            let mut problem = degenerate_problem();
+            assert!(jacobian_fd_error(&mut problem, &[0.4, 0.3, 1.0, 0.2, -0.5]) < 1e-6);
+            let report = solve_with(&mut problem, z0, settings.clone());
+            assert!(
+                report.is_solved(),
+                "from {z0:?}: {:?} {:?}",
+                report.status,
+                report.log
+            );
+            for (i, (&z, &e)) in report.z.iter().zip(&expected).enumerate() {
+                assert!((z - e).abs() < 1e-6, "z[{i}] = {z}, expected {e}");
+            }
+            let r = natural_residual_independent(
+                problem.lower(),
+                problem.upper(),
+                &report.z,
+                &report.f,
+            );
+            assert!(r <= 1e-8);
+        }
+    }
+}
+
+#[test]
+fn degenerate_lcp_converges_fast_from_far_away() {
+    // F(z) = M z with M positive definite, z >= 0: the unique solution z = 0
+    // has F = 0 in every row. A P-matrix makes it strongly regular, so the
+    // semismooth Newton method still converges fast.
+    let m = [[4.0, 1.0, 0.0], [-1.0, 3.0, 1.0], [0.0, -1.0, 2.0]];
+    let pattern = JacobianPattern::dense(3);
+    let mut problem = ClosureMcp::new(
+        vec![0.0; 3],
+        vec![INF; 3],
+        pattern.clone(),
+        move |z: &[f64], f: &mut [f64]| {
+            for i in 0..3 {
+                f[i] = (0..3).map(|j| m[i][j] * z[j]).sum();
+            }
+        },
+        move |_z: &[f64], jac: &mut [f64]| {
+            for (k, (r, c)) in pattern.entries().enumerate() {
+                jac[k] = m[r][c];
+            }
+        },
+    )
+    .unwrap();
+    assert!(jacobian_fd_error(&mut problem, &[1.0, 2.0, 3.0]) < 1e-8);
+    let report = solve_with(&mut problem, &[50.0, -20.0, 3.0], SolverSettings::default());
+    assert!(report.is_solved(), "{:?}", report.status);
+    assert!(report.z.iter().all(|z| z.abs() < 1e-8), "{:?}", report.z);
+    assert!(report.iterations <= 20, "{} iterations", report.iterations);
+}
+
+#[test]
+fn singular_jacobian_at_the_solution() {
+    // Free F(z) = z^3: solution 0 where F' = 0; Newton converges linearly
+    // (z_{k+1} = 2 z_k / 3), and the natural residual |z|^3 reaches 1e-8 at |z| ~ 2e-3.
+    let mut cubic = ClosureMcp::new(
+        vec![-INF],
+        vec![INF],
+        JacobianPattern::dense(1),
+        |z: &[f64], f: &mut [f64]| f[0] = z[0].powi(3),
+        |z: &[f64], jac: &mut [f64]| jac[0] = 3.0 * z[0] * z[0],
+    )
+    .unwrap();
+    assert!(jacobian_fd_error(&mut cubic, &[0.7]) < 1e-8);
+    let report = solve_with(&mut cubic, &[1.0], SolverSettings::default());
+    assert!(report.is_solved(), "{:?}", report.status);
+    assert!(
+        report.iterations <= 30,
+        "{} iterations: linear rate 2/3 expected",
+        report.iterations
+    );
+    assert!(report.z[0].abs() < 3e-3 && report.z[0].powi(3).abs() <= 1e-8);
+
+    // NCP z >= 0 ⟂ F(z) = z^2: the only solution z = 0 is degenerate and
+    // F' = 0 there.
+    let mut square = ClosureMcp::new(
+        vec![0.0],
+        vec![INF],
+        JacobianPattern::dense(1),
+        |z: &[f64], f: &mut [f64]| f[0] = z[0] * z[0],
+        |z: &[f64], jac: &mut [f64]| jac[0] = 2.0 * z[0],
+    )
+    .unwrap();
+    assert!(jacobian_fd_error(&mut square, &[0.7]) < 1e-8);
+    for z0 in [3.0, -2.0, 0.5] {
+        let report = solve_with(&mut square, &[z0], SolverSettings::default());
+        assert!(report.is_solved(), "from {z0}: {:?}", report.status);
+        // Natural residual min(z, z^2) = z^2 <= 1e-8 for 0 <= z <= 1e-4.
+        let z = report.z[0];
+        assert!((-1e-8..=1e-4).contains(&z), "from {z0}: z = {z}");
+    }
+}
+
+#[test]
+fn rank_deficient_jacobian_everywhere_needs_regularisation() {
+    // F = (s - 2, 2 (s - 2)) with s = z0 + z1, both free: J = [[1, 1], [2, 2]]
+    // is singular everywhere, and the solutions are the line z0 + z1 = 2.
+    let mut problem = ClosureMcp::new(
+        vec![-INF; 2],
+        vec![INF; 2],
+        JacobianPattern::dense(2),
+        |z: &[f64], f: &mut [f64]| {
+            let s = z[0] + z[1] - 2.0;
+            f[0] = s;
+            f[1] = 2.0 * s;
+        },
+        // Column-major: (0,0), (1,0), (0,1), (1,1).
+        |_z: &[f64], jac: &mut [f64]| jac.copy_from_slice(&[1.0, 2.0, 1.0, 2.0]),
+    )
+    .unwrap();
+    assert!(jacobian_fd_error(&mut problem, &[0.3, -1.0]) < 1e-8);
+    let settings = SolverSettings {
+        record_log: true,
+        ..Default::default()
+    };
+    let report = solve_with(&mut problem, &[5.0, 7.0], settings);
+    assert!(report.is_solved(), "{:?} {:?}", report.status, report.log);
+    assert!((report.z[0] + report.z[1] - 2.0).abs() < 1e-8);
+    assert!(
+        report
+            .log
+            .iter()
+            .any(|r| r.regularization > 0.0 || r.step == StepKind::Gradient),
+        "a singular system must be regularised or replaced by the gradient step"
+    );
+}
+
+#[test]
+fn warm_start_at_the_solution_takes_no_step_and_the_solver_is_reusable() {
+    let mut problem = every_bound_type();
+    let mut solver = Solver::new(problem.pattern(), SolverSettings::default()).unwrap();
+    let first = solver.solve(&mut problem, &[0.0; 5]).unwrap();
+    assert!(first.is_solved() && first.iterations > 0);
+    let again = solver.solve(&mut problem, &first.z).unwrap();
+    assert!(again.is_solved());
+    assert_eq!(again.iterations, 0);
+    assert_eq!(again.residual_evaluations, 1);
+    // Same pattern, different problem.
+    let mut other = every_bound_type();
+    let third = solver
+        .solve(&mut other, &[4.0, 4.0, 4.0, 4.0, 4.0])
+        .unwrap();
+    assert!(third.is_solved());
+    for (a, b) in third.z.iter().zip(&first.z) {
+        assert!((a - b).abs() < 1e-8);
+    }
+}
+
+#[test]
+fn start_outside_the_box_is_projected() {
+    let mut problem = every_bound_type();
+    let settings = SolverSettings {
+        max_iterations: 0,
+        ..Default::default()
+    };
+    let report = solve_with(&mut problem, &[1.0, -5.0, 9.0, 3.0, -2.0], settings);
+    assert_eq!(report.z, vec![1.0, 0.0, 2.0, 1.0, 0.7]);
+}
+
+#[test]
+fn newton_converges_quadratically_near_a_regular_solution() {
+    let mut problem = every_bound_type();
+    let settings = SolverSettings {
+        record_log: true,
+        tolerance: 1e-14,
+        ..Default::default()
+    };
+    let report = solve_with(&mut problem, &[1.2, 0.1, 1.9, 0.6, 0.7], settings);
+    assert!(report.is_solved());
+    let residuals: Vec<f64> = report.log.iter().map(|r| r.residual).collect();
+    // Once the residual is below 1e-2, each step at least squares it (up to a constant).
+    for w in residuals.windows(2) {
+        if w[0] < 1e-2 && w[1] > 1e-13 {
+            assert!(w[1] <= 10.0 * w[0] * w[0], "residuals {residuals:?}");
+        }
+    }
+    assert!(
+        report
+            .log
+            .iter()
+            .skip(1)
+            .all(|r| r.step == StepKind::Newton)
+    );
+}

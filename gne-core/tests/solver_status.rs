@@ -1,0 +1,318 @@
+//! Every way a solve can end other than success, and every error.
+
+use std::time::Duration;
+
+use gne_core::mcp::{ClosureMcp, JacobianPattern, McpError};
+use gne_core::solver::{Reformulation, SolveStatus, Solver, SolverError, SolverSettings};
+
+const INF: f64 = f64::INFINITY;
+
+type Closure = fn(&[f64], &mut [f64]);
+
+/// Free scalar problem with closures given as plain functions.
+fn scalar(residual: Closure, jacobian: Closure) -> ClosureMcp<Closure, Closure> {
+    ClosureMcp::new(
+        vec![-INF],
+        vec![INF],
+        JacobianPattern::dense(1),
+        residual,
+        jacobian,
+    )
+    .unwrap()
+}
+
+fn solver_for_dim(n: usize, settings: SolverSettings) -> Solver {
+    Solver::new(&JacobianPattern::dense(n), settings).unwrap()
+}
+
+#[test]
+fn iteration_limit_is_reported_after_exactly_that_many_steps() {
+    // F = atan(z) from z = 3: Newton needs a damped path and several steps.
+    let mut p = scalar(
+        |z, f| f[0] = z[0].atan(),
+        |z, j| j[0] = 1.0 / (1.0 + z[0] * z[0]),
+    );
+    let mut solver = solver_for_dim(
+        1,
+        SolverSettings {
+            max_iterations: 2,
+            ..Default::default()
+        },
+    );
+    let report = solver.solve(&mut p, &[3.0]).unwrap();
+    assert_eq!(report.status, SolveStatus::IterationLimit);
+    assert_eq!(report.iterations, 2);
+    assert!(!report.is_solved());
+    assert!(report.residual > 1e-8);
+    // With the default limit the same problem is solved.
+    solver.settings_mut().max_iterations = 100;
+    assert!(solver.solve(&mut p, &[3.0]).unwrap().is_solved());
+}
+
+#[test]
+fn nan_residual_at_the_start_is_non_finite_evaluation() {
+    let mut p = scalar(|_z, f| f[0] = f64::NAN, |_z, j| j[0] = 1.0);
+    let report = solver_for_dim(1, SolverSettings::default())
+        .solve(&mut p, &[0.0])
+        .unwrap();
+    assert_eq!(report.status, SolveStatus::NonFiniteEvaluation);
+    assert_eq!(report.iterations, 0);
+}
+
+#[test]
+fn infinite_jacobian_is_non_finite_evaluation() {
+    let mut p = scalar(|z, f| f[0] = z[0] - 1.0, |_z, j| j[0] = f64::INFINITY);
+    let report = solver_for_dim(1, SolverSettings::default())
+        .solve(&mut p, &[0.0])
+        .unwrap();
+    assert_eq!(report.status, SolveStatus::NonFiniteEvaluation);
+}
+
+#[test]
+fn nan_everywhere_but_the_start_is_non_finite_evaluation() {
+    let mut p = scalar(
+        |z, f| f[0] = if z[0] == 0.0 { 1.0 } else { f64::NAN },
+        |_z, j| j[0] = 1.0,
+    );
+    let report = solver_for_dim(1, SolverSettings::default())
+        .solve(&mut p, &[0.0])
+        .unwrap();
+    assert_eq!(report.status, SolveStatus::NonFiniteEvaluation);
+    assert_eq!(report.z, vec![0.0], "the last finite iterate is returned");
+}
+
+#[test]
+fn line_search_backs_out_of_a_region_where_f_is_nan() {
+    // F = sqrt(z) - 1 (NaN for z < 0), solution z = 1. From z = 9 the full
+    // Newton step lands at z = -3.
+    let mut p = scalar(
+        |z, f| f[0] = z[0].sqrt() - 1.0,
+        |z, j| j[0] = 0.5 / z[0].sqrt(),
+    );
+    let report = solver_for_dim(1, SolverSettings::default())
+        .solve(&mut p, &[9.0])
+        .unwrap();
+    assert!(report.is_solved(), "{:?}", report.status);
+    assert!((report.z[0] - 1.0).abs() < 1e-7);
+}
+
+#[test]
+fn stationary_point_of_the_merit_is_a_failed_line_search() {
+    // F = z^2 + 1 has no zero; at z = 0 the merit's gradient vanishes.
+    let mut p = scalar(|z, f| f[0] = z[0] * z[0] + 1.0, |z, j| j[0] = 2.0 * z[0]);
+    let report = solver_for_dim(1, SolverSettings::default())
+        .solve(&mut p, &[0.0])
+        .unwrap();
+    assert_eq!(report.status, SolveStatus::LineSearchFailed);
+}
+
+#[test]
+fn zero_time_limit_stops_before_the_first_step() {
+    let mut p = scalar(|z, f| f[0] = z[0] - 1.0, |_z, j| j[0] = 1.0);
+    let settings = SolverSettings {
+        time_limit: Some(Duration::ZERO),
+        ..Default::default()
+    };
+    let report = solver_for_dim(1, settings).solve(&mut p, &[0.0]).unwrap();
+    assert_eq!(report.status, SolveStatus::TimeLimit);
+    assert_eq!(report.iterations, 0);
+}
+
+#[test]
+fn bad_starts_are_errors() {
+    let mut p = scalar(|z, f| f[0] = z[0], |_z, j| j[0] = 1.0);
+    let mut solver = solver_for_dim(1, SolverSettings::default());
+    assert_eq!(
+        solver.solve(&mut p, &[0.0, 1.0]),
+        Err(SolverError::StartLength {
+            expected: 1,
+            found: 2
+        })
+    );
+    assert_eq!(
+        solver.solve(&mut p, &[]),
+        Err(SolverError::StartLength {
+            expected: 1,
+            found: 0
+        })
+    );
+    let err = solver.solve(&mut p, &[f64::NAN]).unwrap_err();
+    assert!(
+        matches!(err, SolverError::NonFiniteStart { index: 0, .. }),
+        "{err}"
+    );
+    let err = solver.solve(&mut p, &[f64::NEG_INFINITY]).unwrap_err();
+    assert!(matches!(err, SolverError::NonFiniteStart { index: 0, .. }));
+    assert!(err.to_string().contains("finite"));
+}
+
+#[test]
+fn problems_that_do_not_match_the_solver_are_errors() {
+    let mut p = scalar(|z, f| f[0] = z[0], |_z, j| j[0] = 1.0);
+    let mut wrong_dim = solver_for_dim(2, SolverSettings::default());
+    assert_eq!(
+        wrong_dim.solve(&mut p, &[0.0]),
+        Err(SolverError::DimensionMismatch {
+            expected: 2,
+            found: 1
+        })
+    );
+
+    let diagonal = JacobianPattern::from_entries(2, &[(0, 0), (1, 1)]).unwrap();
+    let mut q = ClosureMcp::new(
+        vec![0.0; 2],
+        vec![INF; 2],
+        diagonal,
+        |z: &[f64], f: &mut [f64]| f.copy_from_slice(z),
+        |_z: &[f64], j: &mut [f64]| j.fill(1.0),
+    )
+    .unwrap();
+    let mut dense = solver_for_dim(2, SolverSettings::default());
+    assert_eq!(
+        dense.solve(&mut q, &[1.0, 1.0]),
+        Err(SolverError::PatternMismatch {
+            expected_nnz: 4,
+            found_nnz: 2
+        })
+    );
+}
+
+#[test]
+fn invalid_settings_are_errors_at_construction_and_at_solve() {
+    let pattern = JacobianPattern::dense(1);
+    let cases = [
+        SolverSettings {
+            tolerance: 0.0,
+            ..Default::default()
+        },
+        SolverSettings {
+            tolerance: f64::NAN,
+            ..Default::default()
+        },
+        SolverSettings {
+            armijo_sigma: 0.7,
+            ..Default::default()
+        },
+        SolverSettings {
+            nonmonotone_memory: 0,
+            ..Default::default()
+        },
+        SolverSettings {
+            backtrack_min: 0.6,
+            backtrack_max: 0.5,
+            ..Default::default()
+        },
+        SolverSettings {
+            regularization_increase: 1.0,
+            ..Default::default()
+        },
+        SolverSettings {
+            reformulation: Reformulation::PenalizedFischerBurmeister { lambda: 0.0 },
+            ..Default::default()
+        },
+    ];
+    for settings in cases {
+        let err = Solver::new(&pattern, settings.clone()).unwrap_err();
+        assert!(
+            matches!(err, SolverError::InvalidSettings { .. }),
+            "{settings:?}"
+        );
+        assert!(err.to_string().contains("must be"));
+    }
+    let mut solver = Solver::new(&pattern, SolverSettings::default()).unwrap();
+    solver.settings_mut().tolerance = -1.0;
+    let mut p = scalar(|z, f| f[0] = z[0], |_z, j| j[0] = 1.0);
+    let err = solver.solve(&mut p, &[1.0]).unwrap_err();
+    assert!(matches!(
+        err,
+        SolverError::InvalidSettings {
+            name: "tolerance",
+            ..
+        }
+    ));
+}
+
+/// A hand-rolled `Mcp` with inverted bounds (ClosureMcp would refuse them).
+struct InvertedBounds {
+    pattern: JacobianPattern,
+}
+
+impl gne_core::mcp::Mcp for InvertedBounds {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn lower(&self) -> &[f64] {
+        &[1.0]
+    }
+    fn upper(&self) -> &[f64] {
+        &[0.0]
+    }
+    fn pattern(&self) -> &JacobianPattern {
+        &self.pattern
+    }
+    fn residual(&mut self, z: &[f64], f: &mut [f64]) {
+        f[0] = z[0];
+    }
+    fn residual_and_jacobian(&mut self, z: &[f64], f: &mut [f64], jac: &mut [f64]) {
+        f[0] = z[0];
+        jac[0] = 1.0;
+    }
+}
+
+#[test]
+fn malformed_bounds_are_errors() {
+    let mut p = InvertedBounds {
+        pattern: JacobianPattern::dense(1),
+    };
+    let err = solver_for_dim(1, SolverSettings::default())
+        .solve(&mut p, &[0.5])
+        .unwrap_err();
+    assert_eq!(
+        err,
+        SolverError::InvalidProblem(McpError::InvertedBounds {
+            index: 0,
+            lower: 1.0,
+            upper: 0.0
+        })
+    );
+}
+
+#[test]
+fn empty_problem_is_solved_at_once() {
+    let mut p = ClosureMcp::new(
+        vec![],
+        vec![],
+        JacobianPattern::dense(0),
+        |_z: &[f64], _f: &mut [f64]| {},
+        |_z: &[f64], _j: &mut [f64]| {},
+    )
+    .unwrap();
+    let report = solver_for_dim(0, SolverSettings::default())
+        .solve(&mut p, &[])
+        .unwrap();
+    assert!(report.is_solved());
+    assert_eq!(report.iterations, 0);
+}
+
+#[test]
+fn report_serialises_with_snake_case_status_and_seconds() {
+    let mut p = scalar(|z, f| f[0] = z[0] - 1.0, |_z, j| j[0] = 1.0);
+    let settings = SolverSettings {
+        record_log: true,
+        ..Default::default()
+    };
+    let report = solver_for_dim(1, settings).solve(&mut p, &[0.0]).unwrap();
+    let json: serde_json::Value = serde_json::to_value(&report).unwrap();
+    assert_eq!(json["status"], "solved");
+    assert!(json["elapsed"].as_f64().unwrap() >= 0.0);
+    assert_eq!(json["log"][0]["step"], "start");
+    assert_eq!(json["log"][1]["step"], "newton");
+    assert_eq!(
+        serde_json::to_value(SolveStatus::LineSearchFailed).unwrap(),
+        "line_search_failed"
+    );
+    assert_eq!(
+        SolveStatus::NonFiniteEvaluation.to_string(),
+        "non_finite_evaluation"
+    );
+}
