@@ -480,8 +480,21 @@ impl<K: Clone> KktAssembly<K> {
 }
 
 /// The KKT system of a game (or of one player's best response) as a mixed
-/// complementarity problem; see the [module documentation](self) and
+/// complementarity problem.
+///
+/// For every active player `i`, the rows of its primal variables are
+/// `grad_{x_i} [J_i + mu_i' h_i + lambda_i' g_i + (A_i sigma)' s]`; the
+/// multiplier rows are `h(x)` for `mu` (free), `-g(x) >= 0` for
+/// `lambda >= 0` and `-s(x) >= 0` for `sigma >= 0`. Inactive players'
+/// variables are constants; their private constraints and multipliers, and
+/// shared constraints touching no active player, are left out. See
 /// [`KktLayout`] for the layout of `z`.
+///
+/// The pattern and every element's scatter slots are computed at
+/// construction; [`Mcp::residual`] (first derivatives only) and
+/// [`Mcp::residual_and_jacobian`] (second derivatives) allocate nothing. An
+/// element that is not finite makes all of `F` NaN, so the solver reports a
+/// non-finite evaluation; [`KktSystem::last_element_error`] names it.
 ///
 /// ```
 /// use gne_core::element::{evaluate, DerivativeOrder, ElementFn, ElementOutput, NonFiniteElement};

@@ -52,13 +52,7 @@ struct Cache<K> {
 /// solver are reused and only keys and bounds are refreshed; otherwise both
 /// are rebuilt ([`GameSolver::rebuilds`] counts this).
 ///
-/// ```ignore
-/// let mut solver = GameSolver::new(game);
-/// let weights = SharedWeights::per_player(&solver.structure()?.clone(), &[1.0, 0.05])?;
-/// let first = solver.solve(&weights, Start::Cold)?;
-/// solver.game_mut().x0 = new_state;
-/// let next = solver.solve(&weights, Start::Full(first.z()))?;
-/// ```
+/// See the [module example](crate::game) for a complete round trip.
 pub struct GameSolver<G: Game> {
     game: G,
     settings: GameSolverSettings,

@@ -1,0 +1,196 @@
+//! Continuation over a list of shared weights (e.g. a grid of `alpha`),
+//! warm-starting each solve from its neighbour's solution, forward and
+//! backward, so that callers can follow and group branches of equilibria.
+
+use super::{
+    Certificate, CertificateSettings, Game, GameError, GameSolution, GameSolver, SharedWeights,
+    Start, certify_solution,
+};
+
+/// What a [`sweep`] does besides the forward pass.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SweepSettings {
+    /// Also sweep from the last weights back to the first, starting from the
+    /// forward pass's last solution (on a branch with a fold, the two
+    /// passes end on different branches). Default `true`.
+    pub both_directions: bool,
+    /// Also solve every point from the cold start. Default `false`.
+    pub cold_starts: bool,
+    /// Certify every converged point with these settings; `None` skips
+    /// certificates. Default `Some(CertificateSettings::default())`.
+    pub certificate: Option<CertificateSettings>,
+}
+
+impl Default for SweepSettings {
+    fn default() -> Self {
+        Self {
+            both_directions: true,
+            cold_starts: false,
+            certificate: Some(CertificateSettings::default()),
+        }
+    }
+}
+
+/// Which pass of a sweep a point belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SweepPass {
+    /// First to last weights.
+    Forward,
+    /// Last to first weights.
+    Backward,
+    /// Every point from the cold start.
+    Cold,
+}
+
+/// One solve of a sweep.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct SweepPoint {
+    /// Index into the list of weights.
+    pub index: usize,
+    /// The pass it belongs to.
+    pub pass: SweepPass,
+    /// The weight index of the solution this solve was warm-started from
+    /// (`None`: the sweep's start, or the cold start).
+    pub warm_start_from: Option<usize>,
+    /// The solution (its `weights` are the point's weights).
+    pub solution: GameSolution,
+    /// The certificate, if requested and the solve converged.
+    pub certificate: Option<Certificate>,
+}
+
+impl SweepPoint {
+    /// Whether the solve converged.
+    pub fn is_solved(&self) -> bool {
+        self.solution.is_solved()
+    }
+
+    /// Whether the solve converged and the point was certified.
+    pub fn is_certified(&self) -> bool {
+        self.is_solved() && self.certificate.as_ref().is_some_and(|c| c.certified)
+    }
+}
+
+/// Every solve of a sweep, in the order they ran.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Sweep {
+    /// The points: the forward pass, then the backward pass, then the cold starts.
+    pub points: Vec<SweepPoint>,
+}
+
+impl Sweep {
+    /// The points of one pass, in the order they ran.
+    pub fn pass(&self, pass: SweepPass) -> impl Iterator<Item = &SweepPoint> + '_ {
+        self.points.iter().filter(move |p| p.pass == pass)
+    }
+
+    /// Every solve of the weights with index `index`.
+    pub fn at(&self, index: usize) -> impl Iterator<Item = &SweepPoint> + '_ {
+        self.points.iter().filter(move |p| p.index == index)
+    }
+}
+
+/// Solves `solver`'s game for each weights in `weights`, forward from `start`
+/// and warm-starting each solve from the last converged solution of the
+/// same pass; then (by default) backward; then (optionally) cold.
+///
+/// # Errors
+/// The first [`GameError`] of a solve or certificate (weights that do not fit
+/// the game, a bad start); solves that do not converge are recorded, not errors.
+pub fn sweep<G: Game>(
+    solver: &mut GameSolver<G>,
+    weights: &[SharedWeights],
+    start: Start<'_>,
+    settings: &SweepSettings,
+) -> Result<Sweep, GameError> {
+    let mut points = Vec::new();
+    let order: Vec<usize> = (0..weights.len()).collect();
+    let forward_last = run_pass(
+        solver,
+        weights,
+        &order,
+        SweepPass::Forward,
+        start,
+        None,
+        settings,
+        &mut points,
+    )?;
+    if settings.both_directions && !weights.is_empty() {
+        let reverse: Vec<usize> = order.iter().rev().copied().collect();
+        run_pass(
+            solver,
+            weights,
+            &reverse,
+            SweepPass::Backward,
+            start,
+            forward_last,
+            settings,
+            &mut points,
+        )?;
+    }
+    if settings.cold_starts {
+        for (i, w) in weights.iter().enumerate() {
+            let solution = solver.solve(w, Start::Cold)?;
+            let certificate = certify(solver, &solution, settings)?;
+            points.push(SweepPoint {
+                index: i,
+                pass: SweepPass::Cold,
+                warm_start_from: None,
+                solution,
+                certificate,
+            });
+        }
+    }
+    Ok(Sweep { points })
+}
+
+/// Runs one pass; `seed` is `(weight index, point index)` of a converged
+/// solution to start from. Returns the last converged point of the pass.
+#[allow(clippy::too_many_arguments)]
+fn run_pass<G: Game>(
+    solver: &mut GameSolver<G>,
+    weights: &[SharedWeights],
+    order: &[usize],
+    pass: SweepPass,
+    start: Start<'_>,
+    seed: Option<(usize, usize)>,
+    settings: &SweepSettings,
+    points: &mut Vec<SweepPoint>,
+) -> Result<Option<(usize, usize)>, GameError> {
+    let mut previous = seed;
+    for &i in order {
+        let solution = match previous {
+            Some((_, k)) => {
+                let z = points[k].solution.z().to_vec();
+                solver.solve(&weights[i], Start::Full(&z))?
+            }
+            None => solver.solve(&weights[i], start)?,
+        };
+        let certificate = certify(solver, &solution, settings)?;
+        let solved = solution.is_solved();
+        points.push(SweepPoint {
+            index: i,
+            pass,
+            warm_start_from: previous.map(|(w, _)| w),
+            solution,
+            certificate,
+        });
+        if solved {
+            previous = Some((i, points.len() - 1));
+        }
+    }
+    Ok(previous)
+}
+
+fn certify<G: Game>(
+    solver: &GameSolver<G>,
+    solution: &GameSolution,
+    settings: &SweepSettings,
+) -> Result<Option<Certificate>, GameError> {
+    match &settings.certificate {
+        Some(cs) if solution.is_solved() => {
+            Ok(Some(certify_solution(solver.game(), solution, cs, &[])?))
+        }
+        _ => Ok(None),
+    }
+}

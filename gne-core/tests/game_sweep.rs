@@ -1,0 +1,100 @@
+//! Continuation over shared weights follows known branches of equilibria.
+
+mod common;
+
+use common::*;
+use gne_core::game::{Game, GameSolver, SharedWeights, Start, SweepPass, SweepSettings, sweep};
+
+fn log_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|k| (lo.ln() + (hi.ln() - lo.ln()) * k as f64 / (n - 1) as f64).exp())
+        .collect()
+}
+
+#[test]
+fn three_cars_sweep_follows_the_closed_form_both_ways() {
+    let mut solver = GameSolver::new(ThreeCars::default());
+    let structure = solver.structure().unwrap().clone();
+    let alphas = log_grid(1e-2, 1e2, 9);
+    let weights: Vec<SharedWeights> = alphas
+        .iter()
+        .map(|&a| SharedWeights::per_player(&structure, &[1.0, 1.0, a]).unwrap())
+        .collect();
+    let settings = SweepSettings {
+        cold_starts: true,
+        ..Default::default()
+    };
+    let result = sweep(&mut solver, &weights, Start::Cold, &settings).unwrap();
+    assert_eq!(result.points.len(), 3 * alphas.len());
+    for point in &result.points {
+        let (x, sigma) = three_cars_answer(alphas[point.index]);
+        assert!(point.is_certified(), "alpha {}", alphas[point.index]);
+        assert!(
+            (point.solution.x[2] - x[2]).abs() < 1e-7
+                && (point.solution.sigma[0] - sigma).abs() < 1e-7
+        );
+        assert_eq!(point.solution.weights, weights[point.index]);
+    }
+    // Warm starts come from the neighbour in each direction.
+    let forward: Vec<_> = result.pass(SweepPass::Forward).collect();
+    assert_eq!(forward[0].warm_start_from, None);
+    assert!(
+        forward
+            .iter()
+            .skip(1)
+            .all(|p| p.warm_start_from == Some(p.index - 1))
+    );
+    let backward: Vec<_> = result.pass(SweepPass::Backward).collect();
+    assert_eq!(backward[0].index, alphas.len() - 1);
+    assert_eq!(backward[0].warm_start_from, Some(alphas.len() - 1));
+    assert!(
+        backward
+            .iter()
+            .skip(1)
+            .all(|p| p.warm_start_from == Some(p.index + 1))
+    );
+    assert!(
+        result
+            .pass(SweepPass::Cold)
+            .all(|p| p.warm_start_from.is_none())
+    );
+    assert_eq!(result.at(4).count(), 3);
+    assert_eq!(solver.rebuilds(), 1);
+    let json = serde_json::to_value(&result).unwrap();
+    assert_eq!(json["points"][0]["pass"], "forward");
+}
+
+#[test]
+fn harker_continuation_stays_on_the_segment() {
+    let game = Harker;
+    let structure = game.structure().unwrap();
+    let alphas = log_grid(3.0, 50.0, 8);
+    let weights: Vec<SharedWeights> = alphas
+        .iter()
+        .map(|&a| SharedWeights::per_player(&structure, &[1.0, a]).unwrap())
+        .collect();
+    // Start exactly on the segment at alpha = 3: t = 9.8, sigma = 2t/3 - 6.
+    let t0 = harker_segment_t(3.0);
+    assert!((t0 - 9.8).abs() < 1e-12);
+    let z0 = [t0, 15.0 - t0, 2.0 * t0 / 3.0 - 6.0];
+    let mut solver = GameSolver::new(Harker);
+    let settings = SweepSettings {
+        both_directions: true,
+        ..Default::default()
+    };
+    let result = sweep(&mut solver, &weights, Start::Full(&z0), &settings).unwrap();
+    for point in result
+        .pass(SweepPass::Forward)
+        .chain(result.pass(SweepPass::Backward))
+    {
+        let t = harker_segment_t(alphas[point.index]);
+        assert!(point.is_certified());
+        assert!(
+            (point.solution.x[0] - t).abs() < 1e-6
+                && (point.solution.x[1] - (15.0 - t)).abs() < 1e-6,
+            "alpha {}: {:?} vs t = {t}",
+            alphas[point.index],
+            point.solution.x
+        );
+    }
+}
