@@ -1,0 +1,57 @@
+//! KKT evaluation allocates nothing: counted by a wrapping global allocator
+//! (per thread, so the test harness does not interfere).
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use common::*;
+use gne_core::game::{Game, KktSystem, SharedWeights};
+use gne_core::mcp::Mcp;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(|c| c.get())
+}
+
+#[test]
+fn residual_and_jacobian_do_not_allocate() {
+    let game = Zoo { p: 0.3 };
+    let structure = game.structure().unwrap();
+    let weights = SharedWeights::normalized(&structure);
+    let x_fixed = vec![0.2; 7];
+    for active in [vec![0, 1, 2], vec![1]] {
+        let mut kkt = KktSystem::new(&game, &structure, &weights, &active, &x_fixed).unwrap();
+        let z = vec![0.4; kkt.dim()];
+        let mut f = vec![0.0; kkt.dim()];
+        let mut jac = vec![0.0; kkt.pattern().nnz()];
+        let before = allocations();
+        for _ in 0..10 {
+            kkt.residual(&z, &mut f);
+            kkt.residual_and_jacobian(&z, &mut f, &mut jac);
+        }
+        assert_eq!(allocations() - before, 0, "active {active:?}");
+        // The counter works: a Vec allocates.
+        let v = vec![1u8; 3];
+        assert!(allocations() > before && v.len() == 3);
+    }
+}
