@@ -211,3 +211,67 @@ fn random_box_mcps_with_mixed_bounds_match_enumeration() {
         assert!(recomputed <= 1e-8);
     }
 }
+
+#[test]
+fn badly_scaled_obstacle_lcp_matches_projected_sor_with_and_without_row_scaling() {
+    // 1-D membrane -u'' = f with 1/h^2 entries (about 4e3), pushed down onto
+    // an obstacle below and held under a ceiling above: a box LCP with a
+    // symmetric M-matrix, which projected SOR solves independently.
+    let n = 60;
+    let h = 1.0 / (n + 1) as f64;
+    let mut m = DMatrix::zeros(n, n);
+    for i in 0..n {
+        m[(i, i)] = 2.0 / (h * h);
+        if i > 0 {
+            m[(i, i - 1)] = -1.0 / (h * h);
+            m[(i - 1, i)] = -1.0 / (h * h);
+        }
+    }
+    let x = |i: usize| (i + 1) as f64 * h;
+    let q = DVector::from_fn(n, |i, _| 10.0 + 20.0 * x(i));
+    let l: Vec<f64> = (0..n).map(|i| -0.3 + (x(i) - 0.5).powi(2)).collect();
+    let u: Vec<f64> = (0..n)
+        .map(|i| if i % 3 == 0 { 0.5 } else { f64::INFINITY })
+        .collect();
+
+    let mut truth = vec![0.0; n];
+    for _ in 0..200_000 {
+        let mut change = 0.0f64;
+        for i in 0..n {
+            let r = q[i] + (0..n).map(|j| m[(i, j)] * truth[j]).sum::<f64>();
+            let next = (truth[i] - 1.9 * r / m[(i, i)]).max(l[i]).min(u[i]);
+            change = change.max((next - truth[i]).abs());
+            truth[i] = next;
+        }
+        if change < 1e-14 {
+            break;
+        }
+    }
+    let contact = (0..n).filter(|&i| (truth[i] - l[i]).abs() < 1e-9).count();
+    assert!(
+        contact > 0 && contact < n,
+        "the obstacle must be partly in contact ({contact})"
+    );
+
+    for floor in [Some(1.0), None] {
+        let settings = SolverSettings {
+            row_scaling_floor: floor,
+            max_iterations: 500,
+            ..Default::default()
+        };
+        let mut problem = affine_mcp(m.clone(), q.clone(), l.clone(), u.clone());
+        let mut solver = Solver::new(&JacobianPattern::dense(n), settings).unwrap();
+        let report = solver.solve(&mut problem, &vec![0.0; n]).unwrap();
+        assert!(report.is_solved(), "{floor:?}: {:?}", report.status);
+        let error = report
+            .z
+            .iter()
+            .zip(&truth)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            error < 1e-7,
+            "{floor:?}: distance to the PSOR solution {error}"
+        );
+    }
+}

@@ -100,12 +100,15 @@ impl NcpFunction {
     }
 }
 
-/// Bounds and bound types of the problem being solved, copied once per solve.
+/// Bounds and bound types of the problem being solved, and the positive
+/// row scaling `s` of `F` (the reformulation uses `s .* F`, which has the
+/// same solutions), set once per solve.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Bounds {
     pub(crate) lower: Vec<f64>,
     pub(crate) upper: Vec<f64>,
     pub(crate) kinds: Vec<BoundKind>,
+    pub(crate) scale: Vec<f64>,
 }
 
 impl Bounds {
@@ -114,6 +117,7 @@ impl Bounds {
             lower: vec![0.0; n],
             upper: vec![0.0; n],
             kinds: vec![BoundKind::Free; n],
+            scale: vec![1.0; n],
         }
     }
 
@@ -122,6 +126,25 @@ impl Bounds {
         self.upper.copy_from_slice(upper);
         for ((k, &l), &u) in self.kinds.iter_mut().zip(lower).zip(upper) {
             *k = BoundKind::of(l, u);
+        }
+        self.scale.fill(1.0);
+    }
+
+    /// Scales row `i` of `F` by `1 / max(floor, |J_i|_inf)`, so that rows of
+    /// very different magnitude weigh alike in the Fischer-Burmeister
+    /// function (which, unlike the MCP, is not invariant under row scaling).
+    pub(crate) fn scale_rows_by_jacobian(
+        &mut self,
+        pattern: &JacobianPattern,
+        jac: &[f64],
+        floor: f64,
+    ) {
+        self.scale.fill(floor);
+        for (&row, &v) in pattern.row_indices().iter().zip(jac) {
+            self.scale[row] = self.scale[row].max(v.abs());
+        }
+        for s in &mut self.scale {
+            *s = if s.is_finite() { 1.0 / *s } else { 1.0 };
         }
     }
 
@@ -145,11 +168,12 @@ pub(crate) fn evaluate_phi(
     let mut sum = 0.0;
     for i in 0..z.len() {
         let (l, u) = (bounds.lower[i], bounds.upper[i]);
+        let fi = f[i] * bounds.scale[i];
         let v = match bounds.kinds[i] {
-            BoundKind::Free => f[i],
-            BoundKind::Lower => ncp.value(z[i] - l, f[i]),
-            BoundKind::Upper => -ncp.value(u - z[i], -f[i]),
-            BoundKind::Both => ncp.value(z[i] - l, -ncp.value(u - z[i], -f[i])),
+            BoundKind::Free => fi,
+            BoundKind::Lower => ncp.value(z[i] - l, fi),
+            BoundKind::Upper => -ncp.value(u - z[i], -fi),
+            BoundKind::Both => ncp.value(z[i] - l, -ncp.value(u - z[i], -fi)),
             BoundKind::Fixed => z[i] - l,
         };
         phi[i] = v;
@@ -201,21 +225,22 @@ pub(crate) fn row_scalings(
     let mut any_kink = false;
     for i in 0..n {
         let (l, u) = (bounds.lower[i], bounds.upper[i]);
+        let fi = f[i] * bounds.scale[i];
         let mut e = 0.0;
         let (a, b) = match bounds.kinds[i] {
             BoundKind::Free => (0.0, 1.0),
             BoundKind::Fixed => (1.0, 0.0),
-            BoundKind::Lower => ncp.partials(z[i] - l, f[i]).unwrap_or_else(|| {
+            BoundKind::Lower => ncp.partials(z[i] - l, fi).unwrap_or_else(|| {
                 e = 1.0;
                 (0.0, 0.0)
             }),
             // d/dz of -fb(u - z, -F) = fb_a + fb_b J.
-            BoundKind::Upper => ncp.partials(u - z[i], -f[i]).unwrap_or_else(|| {
+            BoundKind::Upper => ncp.partials(u - z[i], -fi).unwrap_or_else(|| {
                 e = -1.0;
                 (0.0, 0.0)
             }),
             BoundKind::Both => {
-                let (a_in, b_in) = (u - z[i], -f[i]);
+                let (a_in, b_in) = (u - z[i], -fi);
                 match ncp.partials(a_in, b_in) {
                     None => {
                         e = -1.0;
@@ -240,9 +265,29 @@ pub(crate) fn row_scalings(
         scratch.direction[i] = e;
         any_kink |= e != 0.0;
     }
-    if !any_kink {
-        return;
+    if any_kink {
+        kink_row_scalings(ncp, bounds, z, f, pattern, jac, alpha, beta, scratch);
     }
+    // The rows use s .* F, whose Jacobian is diag(s) J.
+    for (b, &s) in beta.iter_mut().zip(&bounds.scale) {
+        *b *= s;
+    }
+}
+
+/// The rows of [`row_scalings`] at kinks, along the direction `e`.
+#[allow(clippy::too_many_arguments)]
+fn kink_row_scalings(
+    ncp: NcpFunction,
+    bounds: &Bounds,
+    z: &[f64],
+    f: &[f64],
+    pattern: &JacobianPattern,
+    jac: &[f64],
+    alpha: &mut [f64],
+    beta: &mut [f64],
+    scratch: &mut DegenerateScratch,
+) {
+    let n = z.len();
 
     // J e, column by column over the kinks only.
     let je = &mut scratch.jac_direction;
@@ -262,7 +307,7 @@ pub(crate) fn row_scalings(
             continue;
         }
         let (l, u) = (bounds.lower[i], bounds.upper[i]);
-        let t = je[i];
+        let (fi, t) = (f[i] * bounds.scale[i], je[i] * bounds.scale[i]);
         let (a, b) = match bounds.kinds[i] {
             // a = z - l moves by e = 1, b = F by t.
             BoundKind::Lower => ncp.directional_partials(1.0, t),
@@ -271,13 +316,13 @@ pub(crate) fn row_scalings(
             BoundKind::Both if e < 0.0 => {
                 // Inner kink at z = u, F = 0; outer at (u - l, 0) is smooth.
                 let (pa, pb) = ncp.directional_partials(1.0, -t);
-                let c = -ncp.value(u - z[i], -f[i]);
+                let c = -ncp.value(u - z[i], -fi);
                 let (qa, qc) = ncp.partials(z[i] - l, c).unwrap_or((0.0, 1.0));
                 (qa + qc * pa, qc * pb)
             }
             BoundKind::Both => {
                 // Outer kink at z = l, c = 0; the inner part is smooth.
-                let (pa, pb) = ncp.partials(u - z[i], -f[i]).unwrap_or((0.0, 1.0));
+                let (pa, pb) = ncp.partials(u - z[i], -fi).unwrap_or((0.0, 1.0));
                 let dc = pa + pb * t;
                 let (qa, qc) = ncp.directional_partials(1.0, dc);
                 (qa + qc * pa, qc * pb)

@@ -201,6 +201,10 @@ impl Solver {
         problem.residual_and_jacobian(&w.z, &mut w.f, &mut w.jac);
         counts.residuals += 1;
         counts.jacobians += 1;
+        if let Some(floor) = settings.row_scaling_floor {
+            w.bounds
+                .scale_rows_by_jacobian(&self.pattern, &w.jac, floor);
+        }
         let mut merit = fischer::evaluate_phi(ncp, &w.bounds, &w.z, &w.f, &mut w.phi);
         let mut residual = natural_residual(&w.bounds.lower, &w.bounds.upper, &w.z, &w.f);
         let mut jacobian_ok = all_finite(&w.jac);

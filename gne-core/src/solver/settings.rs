@@ -52,12 +52,23 @@ pub struct SolverSettings {
     pub time_limit: Option<Duration>,
     /// The NCP function. Default [`Reformulation::FischerBurmeister`].
     pub reformulation: Reformulation,
+    /// Row scaling of `F` inside the reformulation: with `Some(floor)`, row
+    /// `i` of `F` is divided by `max(floor, |J_i(z0)|_inf)` (the Jacobian's
+    /// row norm at the start). The MCP's solutions do not change, but the
+    /// Fischer-Burmeister function is not scale invariant, and badly scaled
+    /// rows (e.g. a discretised PDE with `1/h^2` entries) otherwise force
+    /// many short steps. The stopping test always uses the unscaled `F`.
+    /// `None` disables scaling. Default `Some(1.0)` (only rows with entries
+    /// larger than 1 are scaled down).
+    pub row_scaling_floor: Option<f64>,
     /// Armijo constant `sigma` in `psi(z + t d) <= psi_ref + sigma t grad psi' d`,
     /// in `(0, 1/2)`. Default `1e-4`.
     pub armijo_sigma: f64,
     /// Smallest factor by which a rejected step length is shrunk, in `(0, 1)`;
     /// the actual factor comes from a safeguarded quadratic interpolation in
-    /// `[backtrack_min, backtrack_max]`. Default `0.1`.
+    /// `[backtrack_min, backtrack_max]`. Default `0.5`, i.e. plain halving:
+    /// on the benchmark problems the interpolation (e.g. `0.1`) chose steps
+    /// that were too short far from the solution.
     pub backtrack_min: f64,
     /// Largest shrink factor of a rejected step, in `[backtrack_min, 1)`.
     /// Default `0.5`.
@@ -70,7 +81,7 @@ pub struct SolverSettings {
     pub max_line_search_steps: usize,
     /// Non-monotone line search: the Armijo reference value is the largest
     /// merit of the last `nonmonotone_memory` iterates (Grippo, Lampariello,
-    /// Lucidi). `1` is the classic monotone Armijo rule. Default `1`.
+    /// Lucidi). `1` is the classic monotone Armijo rule. Default `5`.
     pub nonmonotone_memory: usize,
     /// The Newton direction `d` is a sufficient descent direction if
     /// `grad psi' d <= -descent_rho |d|^descent_power` (De Luca, Facchinei,
@@ -110,12 +121,13 @@ impl Default for SolverSettings {
             max_iterations: 100,
             time_limit: None,
             reformulation: Reformulation::FischerBurmeister,
+            row_scaling_floor: Some(1.0),
             armijo_sigma: 1e-4,
-            backtrack_min: 0.1,
+            backtrack_min: 0.5,
             backtrack_max: 0.5,
             min_step_length: 1e-12,
             max_line_search_steps: 40,
-            nonmonotone_memory: 1,
+            nonmonotone_memory: 5,
             descent_rho: 1e-8,
             descent_power: 2.1,
             descent_angle: 1e-10,
@@ -209,6 +221,11 @@ impl SolverSettings {
                 self.regularization_max,
                 "finite and >= regularization_initial",
             );
+        }
+        if let Some(floor) = self.row_scaling_floor {
+            if !positive(floor) {
+                return bad("row_scaling_floor", floor, "a finite number > 0 (or None)");
+            }
         }
         let lambda = self.reformulation.lambda();
         if !(lambda > 0.0 && lambda <= 1.0) {
