@@ -61,8 +61,15 @@ struct End {
 
 #[derive(Debug, Clone)]
 enum Extension {
-    /// Circuit: reduce `s` to `[0, L)` and add `lap * offset`.
-    Periodic { length: f64, offset: [f64; 2] },
+    /// Circuit: reduce `s` to `[0, L)`; lap `m` is lap 0 rotated by
+    /// `m * excess` and shifted (see [`Centerline::at`]).
+    Periodic {
+        length: f64,
+        offset: [f64; 2],
+        /// Turning per lap minus the nearest multiple of `2 pi` (rounding of
+        /// the segment data, ~1e-9).
+        excess: f64,
+    },
     /// Open track: exact continuation beyond both ends.
     Open { low: End, high: End },
 }
@@ -105,6 +112,8 @@ impl Centerline {
                 let knots: Vec<f64> = (0..=n).map(|i| i as f64 * h).collect();
                 let (points, tangents) = integrate_from(profile, &knots, 0);
                 let offset = points[n];
+                let two_pi = 2.0 * std::f64::consts::PI;
+                let excess = p.turning - (p.turning / two_pi).round() * two_pi;
                 Self {
                     start: 0.0,
                     h,
@@ -113,6 +122,7 @@ impl Centerline {
                     extension: Extension::Periodic {
                         length: p.length,
                         offset,
+                        excess,
                     },
                 }
             }
@@ -165,10 +175,32 @@ impl Centerline {
             return [f64::NAN, f64::NAN];
         }
         match &self.extension {
-            Extension::Periodic { length, offset } => {
+            Extension::Periodic {
+                length,
+                offset,
+                excess,
+            } => {
+                // theta(s + m L) = theta(s) + 2 pi n m + m excess, and c(0) = 0, so
+                // c(s + m L) = P_m + e^{i m excess} c(s) with
+                // P_m = offset (e^{i m excess} - 1) / (e^{i excess} - 1).
                 let lap = (s / length).floor();
                 let p = self.interpolate(s - lap * length);
-                [p[0] + lap * offset[0], p[1] + lap * offset[1]]
+                let (sn, cs) = (lap * excess).sin_cos();
+                let ratio = if *excess == 0.0 {
+                    [lap, 0.0]
+                } else {
+                    let (hs, hc) = (0.5 * (lap - 1.0) * excess).sin_cos();
+                    let mag = (0.5 * lap * excess).sin() / (0.5 * excess).sin();
+                    [mag * hc, mag * hs]
+                };
+                let shift = [
+                    offset[0] * ratio[0] - offset[1] * ratio[1],
+                    offset[0] * ratio[1] + offset[1] * ratio[0],
+                ];
+                [
+                    shift[0] + cs * p[0] - sn * p[1],
+                    shift[1] + sn * p[0] + cs * p[1],
+                ]
             }
             Extension::Open { low, high } => {
                 let end = if s < low.s {
