@@ -11,6 +11,7 @@ use super::style::{
     alpha_label,
 };
 use super::{Figure, PlotError, check_alpha, check_finite, draw_error};
+use crate::track::Track;
 
 /// The drawable outline of a track: centerline and both edges, as polylines
 /// in the inertial frame.
@@ -25,6 +26,27 @@ pub struct TrackOutline {
 }
 
 impl TrackOutline {
+    /// Samples `track` at `samples` evenly spaced arc lengths over
+    /// `[s_from, s_to]` (at least two samples are taken).
+    pub fn from_track(track: &Track, s_from: f64, s_to: f64, samples: usize) -> Self {
+        let samples = samples.max(2);
+        let h = track.half_width();
+        let at = |i: usize| s_from + (s_to - s_from) * i as f64 / (samples - 1) as f64;
+        Self {
+            centerline: (0..samples).map(|i| track.centerline(at(i))).collect(),
+            left: (0..samples).map(|i| track.to_global(at(i), h)).collect(),
+            right: (0..samples).map(|i| track.to_global(at(i), -h)).collect(),
+        }
+    }
+
+    /// One lap of a closed track, or its whole length if open, with a sample
+    /// about every 2 cm.
+    pub fn whole(track: &Track) -> Self {
+        let length = track.length();
+        let samples = ((length / 0.02).ceil() as usize).clamp(2, 20_000);
+        Self::from_track(track, 0.0, length, samples)
+    }
+
     fn lines(&self) -> [(&[[f64; 2]], RGBColor); 3] {
         [
             (&self.centerline, CENTERLINE_COLOUR),
