@@ -51,7 +51,7 @@ fn residual_and_jacobian_do_not_allocate() {
         }
         assert_eq!(allocations() - before, 0, "active {active:?}");
         // The counter works: a Vec allocates.
-        let v = vec![1u8; 3];
-        assert!(allocations() > before && v.len() == 3);
+        let v: Vec<u8> = Vec::with_capacity(3);
+        assert!(allocations() > before && v.capacity() >= 3);
     }
 }

@@ -21,12 +21,10 @@ fn three_cars_match_the_closed_form_for_every_alpha() {
         let sol = solver.solve(&weights, Start::Cold).unwrap();
         assert!(sol.is_solved(), "alpha {alpha}: {:?}", sol.report.status);
         let (x, sigma) = three_cars_answer(alpha);
-        for v in 0..6 {
+        for (v, (&got, &want)) in sol.x.iter().zip(&x).enumerate() {
             assert!(
-                (sol.x[v] - x[v]).abs() < 1e-7,
-                "alpha {alpha}, x[{v}] = {} vs {}",
-                sol.x[v],
-                x[v]
+                (got - want).abs() < 1e-7,
+                "alpha {alpha}, x[{v}] = {got} vs {want}"
             );
         }
         assert!((sol.sigma[0] - sigma).abs() < 1e-7);

@@ -21,19 +21,11 @@ pub enum Start<'a> {
 }
 
 /// Settings of a [`GameSolver`].
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
 pub struct GameSolverSettings {
     /// Settings of the MCP solver. Default: [`SolverSettings::default`]
     /// (natural residual `1e-8`, 100 iterations).
     pub solver: SolverSettings,
-}
-
-impl Default for GameSolverSettings {
-    fn default() -> Self {
-        Self {
-            solver: SolverSettings::default(),
-        }
-    }
 }
 
 struct Cache<K> {
@@ -133,12 +125,12 @@ impl<G: Game> GameSolver<G> {
     fn refresh(&mut self) -> Result<(), GameError> {
         let structure = self.game.structure()?;
         structure.validate()?;
-        if let Some(cache) = self.cache.as_mut() {
-            if cache.structure.same_sparsity(&structure) {
-                cache.asm.refresh(&structure);
-                cache.structure = structure;
-                return Ok(());
-            }
+        if let Some(cache) = self.cache.as_mut()
+            && cache.structure.same_sparsity(&structure)
+        {
+            cache.asm.refresh(&structure);
+            cache.structure = structure;
+            return Ok(());
         }
         let all: Vec<usize> = (0..structure.players.len()).collect();
         let zeros = vec![0.0; structure.num_vars()];
