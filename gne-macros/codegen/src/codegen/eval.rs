@@ -1,0 +1,72 @@
+//! One struct per element template implementing `ElementFn<K, M>`: it
+//! holds the game (for its parameters) and the loop indices, binds the
+//! slots of the local vector, and evaluates the user's expression.
+
+use proc_macro2::TokenStream;
+use quote::{format_ident, quote};
+
+use super::variant_name;
+use crate::ir::{ElementTemplate, Game, SlotPiece};
+
+/// `__Elem{Variant}`
+pub fn element_struct_name(game: &Game, t: &ElementTemplate) -> syn::Ident {
+    format_ident!("__Elem{}", variant_name(game, &t.site))
+}
+
+/// The index variables of a template: the player index, then the loops.
+pub fn index_vars(game: &Game, t: &ElementTemplate) -> Vec<syn::Ident> {
+    let mut vars = Vec::new();
+    if let Some(g) = t.site.group
+        && let Some((i, _)) = &game.groups[g].index
+    {
+        vars.push(i.clone());
+    }
+    vars.extend(t.site.loops.iter().map(|l| l.var.clone()));
+    vars
+}
+
+pub fn element_structs(game: &Game) -> TokenStream {
+    let name = &game.name;
+    let items = game.elements.iter().map(|t| {
+        let sname = element_struct_name(game, t);
+        let vars = index_vars(game, t);
+        let k = t.num_vars();
+        let m = t.outputs;
+        let mut offset = 0usize;
+        let bindings = t.slots.iter().map(|slot| {
+            let b = &slot.binding;
+            let code = match slot.piece {
+                SlotPiece::Whole { scalar: true, .. } | SlotPiece::Component(_) => {
+                    let o = offset;
+                    quote!(let #b: D = __gne_v[#o];)
+                }
+                SlotPiece::Whole { dim, scalar: false } => {
+                    let idx = (offset..offset + dim).map(|o| quote!(__gne_v[#o]));
+                    quote!(let #b: [D; #dim] = [#(#idx),*];)
+                }
+            };
+            offset += slot.piece.len();
+            code
+        });
+        let body = &t.body;
+        let doc = format!(" `{}`", t.site.source);
+        quote! {
+            #[doc = #doc]
+            struct #sname<'a> {
+                __gne_game: &'a #name,
+                #(#vars: usize,)*
+            }
+
+            impl ::gne_core::element::ElementFn<#k, #m> for #sname<'_> {
+                #[inline]
+                fn eval<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(&self, __gne_v: &[D; #k]) -> [D; #m] {
+                    let __gne_game: &#name = self.__gne_game;
+                    #(let #vars: usize = self.#vars;)*
+                    #(#bindings)*
+                    #body
+                }
+            }
+        }
+    });
+    quote!(#(#items)*)
+}

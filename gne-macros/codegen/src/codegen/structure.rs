@@ -1,0 +1,248 @@
+//! `impl Game`: `structure()` (layout, box bounds, element specs with
+//! their global variable indices) and `eval_element()` (dispatch on the key).
+
+use proc_macro2::TokenStream;
+use quote::quote;
+
+use super::eval::{element_struct_name, index_vars};
+use super::key::key_name;
+use super::layout::block_field;
+use super::{site_label, variant_name, wrap_loops};
+use crate::ir::{BoundTarget, BoundTemplate, ElemKind, ElementTemplate, Game, RefKey, SlotPiece};
+
+pub fn game_impl(game: &Game) -> TokenStream {
+    let name = &game.name;
+    let key = key_name(game);
+    let bounds = game
+        .bounds
+        .iter()
+        .enumerate()
+        .map(|(n, b)| bound_code(game, n, b));
+    let elements = game.elements.iter().map(|t| element_code(game, t));
+    let arms = game.elements.iter().map(|t| {
+        let v = variant_name(game, &t.site);
+        let s = element_struct_name(game, t);
+        let vars = index_vars(game, t);
+        let pattern = if vars.is_empty() {
+            quote!(#key::#v)
+        } else {
+            quote!(#key::#v { #(#vars),* })
+        };
+        quote! {
+            #pattern => ::gne_core::element::evaluate(
+                &#s { __gne_game: self, #(#vars),* }, x_local, order, out,
+            ),
+        }
+    });
+    let nelements = game.elements.len();
+    quote! {
+        impl ::gne_core::game::Game for #name {
+            type Key = #key;
+
+            fn structure(&self) -> ::core::result::Result<::gne_core::game::GameStructure<#key>, ::gne_core::game::GameError> {
+                let __gne_game = self;
+                let __gne_layout = __gne_layout(self)?;
+                let mut __gne_bounds = __GneBounds::new(__gne_layout.num_vars);
+                #(#bounds)*
+                let mut __gne_elements = ::std::vec::Vec::with_capacity(#nelements);
+                #(#elements)*
+                ::core::result::Result::Ok(::gne_core::game::GameStructure {
+                    players: __gne_layout.players(),
+                    blocks: __gne_layout.blocks(),
+                    lower: __gne_bounds.lower,
+                    upper: __gne_bounds.upper,
+                    elements: __gne_elements,
+                })
+            }
+
+            fn eval_element(
+                &self,
+                key: &#key,
+                x_local: &[f64],
+                order: ::gne_core::element::DerivativeOrder,
+                out: &mut ::gne_core::element::ElementOutput,
+            ) -> ::core::result::Result<(), ::gne_core::element::NonFiniteElement> {
+                match *key {
+                    #(#arms)*
+                }
+            }
+        }
+    }
+}
+
+/// `__gne_stage_base(..)?`: the index of the first component of a reference.
+fn base_index(game: &Game, key: &RefKey) -> TokenStream {
+    let field = block_field(key.group, key.var);
+    let p = &key.player.runtime;
+    let dim = game.groups[key.group].vars[key.var].dim;
+    let stage = match &key.stage {
+        Some(s) => s.signed_tokens(),
+        None => quote!(0),
+    };
+    quote!(__gne_stage_base(__gne_layout.#field[#p], #stage, #dim, &__gne_what)?)
+}
+
+fn bound_code(game: &Game, n: usize, b: &BoundTemplate) -> TokenStream {
+    let label = site_label(game, &b.site);
+    let text = format!(" (`{}`)", b.key.text);
+    let base = base_index(game, &b.key);
+    let value = |v: &Option<crate::ir::BoundValue>, name: &str| -> (TokenStream, Option<usize>) {
+        match v {
+            None => (quote!(), None),
+            Some(v) => {
+                let id = quote::format_ident!("{}", name);
+                let t = &v.tokens;
+                let code = match v.array {
+                    Some(d) => quote!(let #id: [f64; #d] = #t;),
+                    None => quote!(let #id: f64 = #t;),
+                };
+                (code, v.array)
+            }
+        }
+    };
+    let (lo_code, lo_arr, hi_code, hi_arr, lo_name, hi_name) = match &b.fixed {
+        Some(_) => {
+            let (c, a) = value(&b.fixed, "__gne_value");
+            (
+                c,
+                a,
+                quote!(),
+                a,
+                Some(quote!(__gne_value)),
+                Some(quote!(__gne_value)),
+            )
+        }
+        None => {
+            let (lc, la) = value(&b.lower, "__gne_lower");
+            let (hc, ha) = value(&b.upper, "__gne_upper");
+            (
+                lc,
+                la,
+                hc,
+                ha,
+                b.lower.as_ref().map(|_| quote!(__gne_lower)),
+                b.upper.as_ref().map(|_| quote!(__gne_upper)),
+            )
+        }
+    };
+    let pick = |name: &Option<TokenStream>, arr: Option<usize>, j: TokenStream| match name {
+        None => quote!(::core::option::Option::None),
+        Some(id) => match arr {
+            Some(_) => quote!(::core::option::Option::Some(#id[#j])),
+            None => quote!(::core::option::Option::Some(#id)),
+        },
+    };
+    let apply = match &b.target {
+        BoundTarget::Whole(1) if lo_arr.is_none() && hi_arr.is_none() => {
+            let (lo, hi) = (
+                pick(&lo_name, None, quote!(0)),
+                pick(&hi_name, None, quote!(0)),
+            );
+            quote!(__gne_bounds.apply(__gne_at, #lo, #hi, #n, &__gne_what)?;)
+        }
+        BoundTarget::Whole(d) => {
+            let (lo, hi) = (
+                pick(&lo_name, lo_arr, quote!(__gne_j)),
+                pick(&hi_name, hi_arr, quote!(__gne_j)),
+            );
+            quote! {
+                for __gne_j in 0..#d {
+                    __gne_bounds.apply(__gne_at + __gne_j, #lo, #hi, #n, &__gne_what)?;
+                }
+            }
+        }
+        BoundTarget::Component(c) => {
+            let (lo, hi) = (
+                pick(&lo_name, None, quote!(0)),
+                pick(&hi_name, None, quote!(0)),
+            );
+            quote!(__gne_bounds.apply(__gne_at + #c, #lo, #hi, #n, &__gne_what)?;)
+        }
+        BoundTarget::Dynamic(j, d) => {
+            let (lo, hi) = (
+                pick(&lo_name, None, quote!(0)),
+                pick(&hi_name, None, quote!(0)),
+            );
+            let j = j.signed_tokens();
+            quote! {
+                let __gne_c = __gne_component(#j, #d, &__gne_what)?;
+                __gne_bounds.apply(__gne_at + __gne_c, #lo, #hi, #n, &__gne_what)?;
+            }
+        }
+    };
+    let body = quote! {
+        let __gne_what = || ::std::format!("{}{}", #label, #text);
+        let __gne_at: usize = #base;
+        #lo_code
+        #hi_code
+        #apply
+    };
+    wrap_loops(game, &b.site, body)
+}
+
+fn element_code(game: &Game, t: &ElementTemplate) -> TokenStream {
+    let key = key_name(game);
+    let label = site_label(game, &t.site);
+    let k = t.num_vars();
+    let m = t.outputs;
+    let gathers = t.slots.iter().map(|slot| {
+        let base = base_index(game, &t.keys[slot.key]);
+        match slot.piece {
+            SlotPiece::Whole { dim, .. } => quote! {
+                let __gne_b: usize = #base;
+                __gne_vars.extend(__gne_b..__gne_b + #dim);
+            },
+            SlotPiece::Component(c) => quote! {
+                let __gne_b: usize = #base;
+                __gne_vars.push(__gne_b + #c);
+            },
+        }
+    });
+    let components = t.runtime_components.iter().map(|(_, j, dim)| {
+        let j = j.signed_tokens();
+        quote!(__gne_component(#j, #dim, &__gne_what)?;)
+    });
+    let distinct = t
+        .check_duplicates
+        .then(|| quote!(__gne_distinct(&__gne_vars, &__gne_what)?;));
+    let player = match t.site.group {
+        Some(g) => {
+            let first = game.groups[g].first_player;
+            match &game.groups[g].index {
+                Some((i, _)) => quote!(#first + #i),
+                None => quote!(#first),
+            }
+        }
+        None => quote!(),
+    };
+    let kind = match t.kind {
+        ElemKind::Cost => quote!(::gne_core::game::ElementKind::Cost { player: #player }),
+        ElemKind::Equality => quote!(::gne_core::game::ElementKind::Equality { player: #player }),
+        ElemKind::Inequality => {
+            quote!(::gne_core::game::ElementKind::Inequality { player: #player })
+        }
+        ElemKind::Shared => quote!(::gne_core::game::ElementKind::Shared),
+    };
+    let v = variant_name(game, &t.site);
+    let vars = index_vars(game, t);
+    let key_value = if vars.is_empty() {
+        quote!(#key::#v)
+    } else {
+        quote!(#key::#v { #(#vars),* })
+    };
+    let body = quote! {
+        let __gne_what = || #label;
+        let mut __gne_vars = ::std::vec::Vec::with_capacity(#k);
+        #(#gathers)*
+        #(#components)*
+        #distinct
+        __gne_elements.push(::gne_core::game::ElementSpec {
+            kind: #kind,
+            key: #key_value,
+            vars: __gne_vars,
+            outputs: #m,
+            label: __gne_what(),
+        });
+    };
+    wrap_loops(game, &t.site, body)
+}

@@ -1,0 +1,47 @@
+//! Collecting every error of a game before reporting them together.
+
+use std::fmt::Display;
+
+use quote::ToTokens;
+
+/// Errors found so far; reported together as one combined [`syn::Error`].
+#[derive(Default)]
+pub struct Errors {
+    list: Vec<syn::Error>,
+}
+
+impl Errors {
+    /// Records an error at the span of `tokens`.
+    pub fn at(&mut self, tokens: impl ToTokens, message: impl Display) {
+        self.list.push(syn::Error::new_spanned(tokens, message));
+    }
+
+    /// Records an error at `span`.
+    pub fn at_span(&mut self, span: proc_macro2::Span, message: impl Display) {
+        self.list.push(syn::Error::new(span, message));
+    }
+
+    /// Records an existing error (e.g. from syn's parser).
+    pub fn push(&mut self, error: syn::Error) {
+        self.list.push(error);
+    }
+
+    /// Number of errors so far (used to tell whether a step added any).
+    pub fn count(&self) -> usize {
+        self.list.len()
+    }
+
+    /// `Ok` when nothing was recorded, else all errors combined.
+    pub fn finish(self) -> syn::Result<()> {
+        let mut iter = self.list.into_iter();
+        match iter.next() {
+            None => Ok(()),
+            Some(mut first) => {
+                for e in iter {
+                    first.combine(e);
+                }
+                Err(first)
+            }
+        }
+    }
+}

@@ -1,0 +1,306 @@
+//! The intermediate representation of a game: names resolved, references
+//! gathered into element slots, shapes and dual-ness decided, everything
+//! validated. Code generation reads only this.
+
+pub mod affine;
+mod expr;
+mod intexpr;
+mod lower;
+mod ranges;
+mod scope;
+mod uses;
+
+pub use intexpr::IntExpr;
+pub use lower::lower;
+
+use proc_macro2::TokenStream;
+use syn::{Attribute, Ident, Type, Visibility};
+
+/// A validated game.
+pub struct Game {
+    /// Attributes and docs of the struct.
+    pub attrs: Vec<Attribute>,
+    /// Visibility of the struct.
+    pub vis: Visibility,
+    /// The struct's name.
+    pub name: Ident,
+    /// Runtime parameters (fields of the struct).
+    pub params: Vec<Param>,
+    /// Players: single players are groups of one.
+    pub groups: Vec<Group>,
+    /// Cost terms and constraints that become elements.
+    pub elements: Vec<ElementTemplate>,
+    /// Simple bounds and fixed stages (box bounds of the MCP).
+    pub bounds: Vec<BoundTemplate>,
+}
+
+/// A runtime parameter.
+pub struct Param {
+    /// Docs and attributes of the field.
+    pub attrs: Vec<Attribute>,
+    /// Name.
+    pub name: Ident,
+    /// Declared type.
+    pub ty: Type,
+    /// What the macro knows about the type.
+    pub kind: ValueKind,
+}
+
+/// What the macro can tell about a parameter's type from its spelling.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ValueKind {
+    /// `f64` or `f32`.
+    Float,
+    /// A primitive integer type.
+    Int,
+    /// `[T; n]`.
+    Array(Box<ValueKind>, Option<usize>),
+    /// Anything else (a user type).
+    Other,
+}
+
+/// A player, or a group of indexed players written once.
+pub struct Group {
+    /// Name (`car1`, or `car` for `car[i]`).
+    pub name: Ident,
+    /// The index variable and the number of players, for indexed players.
+    pub index: Option<(Ident, usize)>,
+    /// Index of the group's first player among all players.
+    pub first_player: usize,
+    /// Decision variables, in declaration order.
+    pub vars: Vec<Var>,
+}
+
+impl Group {
+    /// Number of players in the group.
+    pub fn size(&self) -> usize {
+        self.index.as_ref().map_or(1, |(_, n)| *n)
+    }
+}
+
+/// A decision variable of a player.
+pub struct Var {
+    /// Name.
+    pub name: Ident,
+    /// Components per stage.
+    pub dim: usize,
+    /// Declared with `[n]` (an array per stage), rather than a scalar.
+    pub vector: bool,
+    /// The stages, for staged variables.
+    pub stages: Option<StageRange>,
+}
+
+/// The stages of a staged variable.
+#[derive(Clone)]
+pub struct StageRange {
+    /// First stage.
+    pub start: IntExpr,
+    /// End of the range as written.
+    pub end: IntExpr,
+    /// `..=`
+    pub inclusive: bool,
+    /// The range as written (`0..=horizon`).
+    pub text: String,
+}
+
+/// A `for` loop around a template.
+#[derive(Clone)]
+pub struct LoopIr {
+    /// Loop variable.
+    pub var: Ident,
+    /// Start.
+    pub start: IntExpr,
+    /// End as written.
+    pub end: IntExpr,
+    /// `..=`
+    pub inclusive: bool,
+}
+
+/// Where a template comes from: which block, which statement, which loops.
+pub struct Site {
+    /// The player group, or `None` for the `shared` block.
+    pub group: Option<usize>,
+    /// Which section.
+    pub section: Section,
+    /// Index of the statement in its section (source order).
+    pub index: usize,
+    /// Enclosing loops, outermost first.
+    pub loops: Vec<LoopIr>,
+    /// The statement as written.
+    pub source: String,
+}
+
+/// The block a statement is written in.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Section {
+    /// `minimize`
+    Minimize,
+    /// `subject_to`
+    SubjectTo,
+    /// `shared`
+    Shared,
+    /// A `x[0] = value` clause of a declaration.
+    Declaration,
+}
+
+impl Section {
+    /// The name used in labels and key variants.
+    pub fn label(self) -> &'static str {
+        match self {
+            Section::Minimize => "minimize",
+            Section::SubjectTo => "subject_to",
+            Section::Shared => "shared",
+            Section::Declaration => "declaration",
+        }
+    }
+}
+
+/// What an element means.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum ElemKind {
+    /// A cost term.
+    Cost,
+    /// Private equalities `h = 0`.
+    Equality,
+    /// Private inequalities `g <= 0`.
+    Inequality,
+    /// Shared inequalities `s <= 0`.
+    Shared,
+}
+
+/// The player index of a reference, as known at compile time.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum PlayerValues {
+    /// The same player in every case.
+    Const(i64),
+    /// One value per enumerated environment of the player index and the
+    /// constant-range loop variables.
+    PerEnv(Vec<i64>),
+}
+
+/// Which player of a group a reference reads.
+#[derive(Clone)]
+pub struct PlayerRef {
+    /// Compile-time values.
+    pub values: PlayerValues,
+    /// A `usize` expression computing it at runtime (group-relative).
+    pub runtime: TokenStream,
+    /// As written (`car[1 - i]`, `car1`).
+    pub text: String,
+}
+
+/// A (block, stage) that an element reads: one player's variable at one stage.
+#[derive(Clone)]
+pub struct RefKey {
+    /// The player group.
+    pub group: usize,
+    /// Which player of the group.
+    pub player: PlayerRef,
+    /// Index of the variable in the group.
+    pub var: usize,
+    /// The stage, for staged variables.
+    pub stage: Option<IntExpr>,
+    /// As written (`car[1 - i].x[k + 1]`).
+    pub text: String,
+}
+
+/// A piece of an element's local vector.
+#[derive(Clone)]
+pub struct Slot {
+    /// Which reference.
+    pub key: usize,
+    /// What of it is gathered.
+    pub piece: SlotPiece,
+    /// The local binding in the generated `eval`.
+    pub binding: Ident,
+}
+
+/// What part of a (block, stage) a slot gathers.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum SlotPiece {
+    /// All `dim` components (an array binding), or the scalar itself.
+    Whole {
+        /// Number of components.
+        dim: usize,
+        /// The variable is a scalar (binding of type `D`, not `[D; 1]`).
+        scalar: bool,
+    },
+    /// One constant component (a scalar binding).
+    Component(usize),
+}
+
+impl SlotPiece {
+    /// Number of local variables.
+    pub fn len(self) -> usize {
+        match self {
+            SlotPiece::Whole { dim, .. } => dim,
+            SlotPiece::Component(_) => 1,
+        }
+    }
+}
+
+/// A cost term or constraint, instantiated for every iteration of its loops
+/// (and every player of its group).
+pub struct ElementTemplate {
+    /// Where it comes from.
+    pub site: Site,
+    /// What it means.
+    pub kind: ElemKind,
+    /// The (block, stage) references, in order of first appearance.
+    pub keys: Vec<RefKey>,
+    /// The local vector, slot by slot.
+    pub slots: Vec<Slot>,
+    /// Number of outputs `M`.
+    pub outputs: usize,
+    /// The body of `eval` after the slot bindings: an expression of type `[D; M]`.
+    pub body: TokenStream,
+    /// Two references might coincide for some parameters: check at runtime.
+    pub check_duplicates: bool,
+    /// Component indices only known at runtime: `(key, index, dim)`, checked
+    /// when the structure is built, so that `eval` never indexes out of range.
+    pub runtime_components: Vec<(usize, IntExpr, usize)>,
+}
+
+impl ElementTemplate {
+    /// Number of local variables `K`.
+    pub fn num_vars(&self) -> usize {
+        self.slots.iter().map(|s| s.piece.len()).sum()
+    }
+}
+
+/// What of a variable a bound applies to.
+#[derive(Clone)]
+pub enum BoundTarget {
+    /// The whole stage vector (or the scalar).
+    Whole(usize),
+    /// One component known at compile time.
+    Component(usize),
+    /// One component known at runtime.
+    Dynamic(IntExpr, usize),
+}
+
+/// A simple bound `lo <= v <= hi` (or `v == c`) on a bare variable.
+pub struct BoundTemplate {
+    /// Where it comes from.
+    pub site: Site,
+    /// The variable reference.
+    pub key: RefKey,
+    /// What of it is bounded.
+    pub target: BoundTarget,
+    /// The lower bound.
+    pub lower: Option<BoundValue>,
+    /// The upper bound.
+    pub upper: Option<BoundValue>,
+    /// `v == c`: one value for both (evaluated once).
+    pub fixed: Option<BoundValue>,
+    /// Parameters that the bound values read, for error messages.
+    pub params: Vec<String>,
+}
+
+/// A bound value: an `f64` expression, or an array of them.
+pub struct BoundValue {
+    /// The expression (parameters rewritten).
+    pub tokens: TokenStream,
+    /// A scalar (broadcast to a whole vector) or an array.
+    pub array: Option<usize>,
+}

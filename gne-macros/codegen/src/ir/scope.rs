@@ -1,0 +1,357 @@
+//! Name resolution: what an identifier in a statement means, and the
+//! compile-time environments (player index, constant-range loop variables)
+//! over which player indices are evaluated.
+
+use std::cell::OnceCell;
+use std::collections::HashMap;
+
+use syn::{BinOp, Expr, Ident, UnOp};
+
+use super::{Group, LoopIr, Param, Section};
+
+/// Game-wide names: parameters and players.
+pub struct Names<'g> {
+    /// Parameters by name.
+    pub params: HashMap<String, &'g Param>,
+    /// Player groups.
+    pub groups: &'g [Group],
+    /// Player groups by name.
+    pub group_by_name: HashMap<String, usize>,
+}
+
+impl<'g> Names<'g> {
+    /// Indexes `params` and `groups` by name (duplicates were reported before).
+    pub fn new(params: &'g [Param], groups: &'g [Group]) -> Self {
+        let mut by_param = HashMap::new();
+        for p in params {
+            by_param.entry(p.name.to_string()).or_insert(p);
+        }
+        let mut by_group = HashMap::new();
+        for (g, group) in groups.iter().enumerate() {
+            by_group.entry(group.name.to_string()).or_insert(g);
+        }
+        Names {
+            params: by_param,
+            groups,
+            group_by_name: by_group,
+        }
+    }
+}
+
+/// What a single identifier in an expression means.
+pub enum Resolved<'g> {
+    /// A loop variable (usize).
+    Loop,
+    /// The player index of an indexed player (usize).
+    Index,
+    /// A parameter.
+    Param(&'g Param),
+    /// A variable of the player whose block this is.
+    OwnVar(usize),
+    /// A player (group) name.
+    Player(usize),
+    /// A lowercase name that is nothing known.
+    Unknown,
+    /// Not checked: constants and types are written in upper case by convention.
+    Unchecked,
+}
+
+/// One compile-time environment: values of the player index and of the
+/// loop variables whose ranges are constant.
+pub type Env = HashMap<String, i64>;
+
+/// Beyond this many environments, player indices are not enumerated.
+const MAX_ENVS: usize = 100_000;
+
+/// The names visible in one statement.
+pub struct Scope<'a, 'g> {
+    /// Game-wide names.
+    pub names: &'a Names<'g>,
+    /// The player group whose block this is (`None` in `shared`).
+    pub group: Option<usize>,
+    /// The section.
+    pub section: Section,
+    /// Enclosing loops, outermost first.
+    pub loops: Vec<LoopIr>,
+    envs: OnceCell<Result<Vec<Env>, String>>,
+}
+
+impl<'a, 'g> Scope<'a, 'g> {
+    /// A scope for a statement of `section` in `group`'s block.
+    pub fn new(
+        names: &'a Names<'g>,
+        group: Option<usize>,
+        section: Section,
+        loops: Vec<LoopIr>,
+    ) -> Self {
+        Scope {
+            names,
+            group,
+            section,
+            loops,
+            envs: OnceCell::new(),
+        }
+    }
+
+    /// The own group, if any.
+    pub fn own_group(&self) -> Option<&'g Group> {
+        self.group.map(|g| &self.names.groups[g])
+    }
+
+    /// The own group's index variable and player count.
+    pub fn index_var(&self) -> Option<(&'g Ident, usize)> {
+        self.own_group()
+            .and_then(|g| g.index.as_ref().map(|(i, n)| (i, *n)))
+    }
+
+    /// What `ident` means here.
+    pub fn resolve(&self, ident: &Ident) -> Resolved<'g> {
+        let name = ident.to_string();
+        if self.loops.iter().any(|l| l.var == name) {
+            return Resolved::Loop;
+        }
+        if let Some((i, _)) = self.index_var()
+            && *i == name
+        {
+            return Resolved::Index;
+        }
+        if let Some(group) = self.own_group()
+            && let Some(v) = group.vars.iter().position(|v| v.name == name)
+        {
+            return Resolved::OwnVar(v);
+        }
+        if let Some(p) = self.names.params.get(&name) {
+            return Resolved::Param(p);
+        }
+        if let Some(g) = self.names.group_by_name.get(&name) {
+            return Resolved::Player(*g);
+        }
+        if name.starts_with(|c: char| c.is_lowercase() || c == '_') {
+            Resolved::Unknown
+        } else {
+            Resolved::Unchecked
+        }
+    }
+
+    /// The players that declare a variable named `name` (for hints).
+    pub fn players_with_var(&self, name: &str) -> Vec<String> {
+        self.names
+            .groups
+            .iter()
+            .filter(|g| g.vars.iter().any(|v| v.name == name))
+            .map(|g| g.name.to_string())
+            .collect()
+    }
+
+    /// The compile-time environments of this statement (computed once).
+    pub fn envs(&self) -> Result<&Vec<Env>, String> {
+        self.envs
+            .get_or_init(|| self.enumerate_envs())
+            .as_ref()
+            .map_err(Clone::clone)
+    }
+
+    fn enumerate_envs(&self) -> Result<Vec<Env>, String> {
+        let mut envs = vec![Env::new()];
+        if let Some((i, n)) = self.index_var() {
+            envs = (0..n as i64)
+                .map(|v| Env::from([(i.to_string(), v)]))
+                .collect();
+        }
+        for l in &self.loops {
+            let mut next = Vec::new();
+            let mut constant = true;
+            for env in &envs {
+                let (Ok(a), Ok(b)) = (const_eval(&l.start.expr, env), const_eval(&l.end.expr, env))
+                else {
+                    constant = false;
+                    break;
+                };
+                let b = if l.inclusive { b + 1 } else { b };
+                for v in a..b {
+                    let mut e = env.clone();
+                    e.insert(l.var.to_string(), v);
+                    next.push(e);
+                    if next.len() > MAX_ENVS {
+                        return Err(format!(
+                            "too many combinations of loop variables (more than {MAX_ENVS}) \
+                             to check player indices at compile time"
+                        ));
+                    }
+                }
+            }
+            if constant {
+                envs = next;
+            }
+        }
+        Ok(envs)
+    }
+}
+
+/// Why an integer expression has no compile-time value.
+#[derive(Debug, PartialEq)]
+pub enum EvalError {
+    /// It reads a name with no compile-time value.
+    NotConstant(String),
+    /// It uses an operation the evaluator does not know.
+    Unsupported,
+    /// Division by zero or overflow.
+    Arithmetic,
+}
+
+/// Evaluates an integer expression of literals, names bound in `env`, and
+/// `+ - * / %`, with Rust's semantics (truncating division).
+pub fn const_eval(e: &Expr, env: &Env) -> Result<i64, EvalError> {
+    match e {
+        Expr::Lit(syn::ExprLit {
+            lit: syn::Lit::Int(i),
+            ..
+        }) => i.base10_parse::<i64>().map_err(|_| EvalError::Arithmetic),
+        Expr::Path(p) => {
+            let id = p.path.get_ident().ok_or(EvalError::Unsupported)?;
+            env.get(&id.to_string())
+                .copied()
+                .ok_or_else(|| EvalError::NotConstant(id.to_string()))
+        }
+        Expr::Paren(p) => const_eval(&p.expr, env),
+        Expr::Group(g) => const_eval(&g.expr, env),
+        Expr::Unary(u) if matches!(u.op, UnOp::Neg(_)) => const_eval(&u.expr, env)?
+            .checked_neg()
+            .ok_or(EvalError::Arithmetic),
+        Expr::Binary(b) => {
+            let (l, r) = (const_eval(&b.left, env)?, const_eval(&b.right, env)?);
+            let v = match b.op {
+                BinOp::Add(_) => l.checked_add(r),
+                BinOp::Sub(_) => l.checked_sub(r),
+                BinOp::Mul(_) => l.checked_mul(r),
+                BinOp::Div(_) => l.checked_div(r),
+                BinOp::Rem(_) => l.checked_rem(r),
+                _ => return Err(EvalError::Unsupported),
+            };
+            v.ok_or(EvalError::Arithmetic)
+        }
+        _ => Err(EvalError::Unsupported),
+    }
+}
+
+/// Readable source text of tokens (`car[1 - i].x[k + 1]`, not
+/// `car [1 - i] . x [k + 1]`).
+pub fn source_text(tokens: &proc_macro2::TokenStream) -> String {
+    let raw = tokens.to_string();
+    let mut out = String::with_capacity(raw.len());
+    let chars: Vec<char> = raw.chars().collect();
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        let prev = out.chars().last();
+        let word = |p: Option<char>| {
+            p.is_some_and(|p| p.is_alphanumeric() || p == '_' || p == ']' || p == ')')
+        };
+        if c == ' ' && i + 1 < chars.len() {
+            let next = chars[i + 1];
+            // `a [` -> `a[`, `f (` -> `f(`
+            if (next == '[' || next == '(') && word(prev) {
+                i += 1;
+                continue;
+            }
+            // `a . b` -> `a.b` (not `..`)
+            if next == '.'
+                && chars.get(i + 2) == Some(&' ')
+                && chars.get(i + 3).is_some_and(|c| *c != '.')
+                && prev != Some('.')
+            {
+                i += 3;
+                out.push('.');
+                continue;
+            }
+        }
+        // `& x` -> `&x` after an opening bracket, a comma or at the start.
+        if c == '&'
+            && chars.get(i + 1) == Some(&' ')
+            && matches!(prev, None | Some('(') | Some('[') | Some(' '))
+        {
+            let before = out.trim_end().chars().last();
+            if matches!(before, None | Some('(') | Some('[') | Some(',')) {
+                out.push('&');
+                i += 2;
+                continue;
+            }
+        }
+        out.push(c);
+        i += 1;
+    }
+    let out = out
+        .replace(" ..= ", "..=")
+        .replace(" .. ", "..")
+        .replace(" ,", ",")
+        .replace(" ;", ";");
+    unary_minus(&out)
+}
+
+/// `- x` -> `-x` where the minus is unary (at the start, or after an
+/// opening bracket, a comma or another operator).
+fn unary_minus(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    let chars: Vec<char> = s.chars().collect();
+    for (i, &c) in chars.iter().enumerate() {
+        if c == ' ' && i > 0 && chars[i - 1] == '-' {
+            let before = out[..out.len() - 1].trim_end().chars().last();
+            let unary = match before {
+                None => true,
+                Some(b) => matches!(
+                    b,
+                    '(' | '[' | ',' | '=' | '<' | '>' | '+' | '-' | '*' | '/' | '%' | '{' | ';'
+                ),
+            };
+            if unary {
+                continue;
+            }
+        }
+        out.push(c);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quote::quote;
+
+    #[test]
+    fn evaluates_player_indices() {
+        let env = Env::from([("i".to_string(), 1)]);
+        let e: Expr = syn::parse_quote!((1 - i) % 2);
+        assert_eq!(const_eval(&e, &env), Ok(0));
+        let e: Expr = syn::parse_quote!(i + k);
+        assert_eq!(
+            const_eval(&e, &env),
+            Err(EvalError::NotConstant("k".into()))
+        );
+        let e: Expr = syn::parse_quote!(1 / (i - 1));
+        assert_eq!(const_eval(&e, &env), Err(EvalError::Arithmetic));
+    }
+
+    #[test]
+    fn source_text_reads_like_the_source() {
+        assert_eq!(
+            source_text(&quote!(car[1 - i].x[k + 1])),
+            "car[1 - i].x[k + 1]"
+        );
+        assert_eq!(
+            source_text(&quote!(f(&track, &x[k], dt))),
+            "f(&track, &x[k], dt)"
+        );
+        assert_eq!(source_text(&quote!(0..=horizon)), "0..=horizon");
+        assert_eq!(
+            source_text(&quote!(a * (b + c).powi(2))),
+            "a * (b + c).powi(2)"
+        );
+        assert_eq!(source_text(&quote!(2.0 * x)), "2.0 * x");
+        assert_eq!(source_text(&quote!(-x + a - b * -c)), "-x + a - b * -c");
+        assert_eq!(source_text(&quote!(f(a, -b))), "f(a, -b)");
+        assert_eq!(
+            source_text(&quote!(-2.1 <= u[k][0] <= 2.1)),
+            "-2.1 <= u[k][0] <= 2.1"
+        );
+    }
+}

@@ -1,0 +1,339 @@
+//! Parsing the structure of a game (sections, players, declarations, loops).
+
+use proc_macro2::{TokenStream, TokenTree};
+use syn::parse::{Parse, ParseStream};
+use syn::{Attribute, Expr, Ident, LitInt, Token, braced, bracketed};
+
+use super::{
+    FixDecl, GameDef, Item, LoopDef, ParamDef, PlayerDef, PlayerIndexDef, RangeDef, VarDecl,
+    VarKeyword,
+};
+
+mod kw {
+    syn::custom_keyword!(params);
+    syn::custom_keyword!(player);
+    syn::custom_keyword!(players);
+    syn::custom_keyword!(shared);
+    syn::custom_keyword!(var);
+    syn::custom_keyword!(state);
+    syn::custom_keyword!(input);
+    syn::custom_keyword!(minimize);
+    syn::custom_keyword!(subject_to);
+    syn::custom_keyword!(over);
+}
+
+impl Parse for GameDef {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let attrs = input.call(Attribute::parse_outer)?;
+        let vis = input.parse()?;
+        input.parse::<Token![struct]>()?;
+        let name: Ident = input.parse()?;
+        if input.peek(Token![<]) {
+            return Err(input.error(
+                "a game struct cannot be generic: give parameters concrete types in `params { .. }`",
+            ));
+        }
+        let content;
+        braced!(content in input);
+        let mut game = GameDef {
+            attrs,
+            vis,
+            name,
+            params: Vec::new(),
+            players: Vec::new(),
+            shared: Vec::new(),
+            shared_span: None,
+        };
+        let mut params_seen = false;
+        while !content.is_empty() {
+            if content.peek(kw::params) {
+                let kw: kw::params = content.parse()?;
+                if params_seen {
+                    return Err(syn::Error::new(
+                        kw.span,
+                        "a second `params` block: declare all parameters in one `params { .. }`",
+                    ));
+                }
+                params_seen = true;
+                let body;
+                braced!(body in content);
+                let list = body.parse_terminated(ParamDef::parse, Token![,])?;
+                game.params.extend(list);
+            } else if content.peek(kw::player) || content.peek(kw::players) {
+                game.players.push(content.parse()?);
+            } else if content.peek(kw::shared) {
+                let kw: kw::shared = content.parse()?;
+                game.shared_span.get_or_insert(kw.span);
+                let body;
+                braced!(body in content);
+                game.shared.extend(parse_items(&body)?);
+            } else {
+                return Err(content.error(
+                    "expected `params { .. }`, `player name { .. }`, \
+                     `players name[i] for i in 0..N { .. }` or `shared { .. }`",
+                ));
+            }
+        }
+        if !input.is_empty() {
+            return Err(
+                input.error("unexpected tokens after the game struct: one game per `game!`")
+            );
+        }
+        Ok(game)
+    }
+}
+
+impl Parse for ParamDef {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let attrs = input.call(Attribute::parse_outer)?;
+        let name = input.parse()?;
+        input.parse::<Token![:]>()?;
+        let ty = input.parse()?;
+        Ok(ParamDef { attrs, name, ty })
+    }
+}
+
+impl Parse for PlayerDef {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        if input.peek(kw::players) {
+            input.parse::<kw::players>()?;
+        } else {
+            input.parse::<kw::player>()?;
+        }
+        let name: Ident = input.parse()?;
+        let index = if input.peek(syn::token::Bracket) {
+            Some(parse_player_index(input)?)
+        } else {
+            None
+        };
+        let content;
+        braced!(content in input);
+        let mut player = PlayerDef {
+            name,
+            index,
+            vars: Vec::new(),
+            fixes: Vec::new(),
+            costs: Vec::new(),
+            constraints: Vec::new(),
+        };
+        while !content.is_empty() {
+            if content.peek(kw::var) || content.peek(kw::state) || content.peek(kw::input) {
+                parse_var_decl(&content, &mut player)?;
+            } else if content.peek(kw::minimize) {
+                content.parse::<kw::minimize>()?;
+                if content.peek(syn::token::Brace) {
+                    let body;
+                    braced!(body in content);
+                    player.costs.extend(parse_items(&body)?);
+                } else {
+                    let stmt = statement_tokens(&content)?;
+                    if stmt.is_empty() {
+                        return Err(content.error("expected a cost after `minimize`"));
+                    }
+                    player.costs.push(Item::Stmt(stmt));
+                }
+            } else if content.peek(kw::subject_to) {
+                content.parse::<kw::subject_to>()?;
+                let body;
+                braced!(body in content);
+                player.constraints.extend(parse_items(&body)?);
+            } else {
+                return Err(content
+                    .error("expected `var`, `state`, `input`, `minimize` or `subject_to { .. }`"));
+            }
+        }
+        Ok(player)
+    }
+}
+
+/// `[i] for i in 0..N`
+fn parse_player_index(input: ParseStream) -> syn::Result<PlayerIndexDef> {
+    let inner;
+    bracketed!(inner in input);
+    let var: Ident = inner.parse()?;
+    if !inner.is_empty() {
+        return Err(inner.error("expected the index variable only, as in `car[i] for i in 0..2`"));
+    }
+    input.parse::<Token![for]>()?;
+    let again: Ident = input.parse()?;
+    if again != var {
+        return Err(syn::Error::new(
+            again.span(),
+            format!("the loop variable must be the index `{var}`: `[{var}] for {var} in 0..N`"),
+        ));
+    }
+    input.parse::<Token![in]>()?;
+    let range: Expr = Expr::parse_without_eager_brace(input)?;
+    let count = player_count(&range)?;
+    Ok(PlayerIndexDef { var, count })
+}
+
+fn player_count(range: &Expr) -> syn::Result<usize> {
+    let err = || {
+        syn::Error::new_spanned(
+            range,
+            "the number of indexed players must be a literal: write `for i in 0..N` \
+             with an integer literal `N >= 1`",
+        )
+    };
+    let Expr::Range(r) = range else {
+        return Err(err());
+    };
+    let (Some(start), Some(end)) = (&r.start, &r.end) else {
+        return Err(err());
+    };
+    let lit = |e: &Expr| match e {
+        Expr::Lit(syn::ExprLit {
+            lit: syn::Lit::Int(i),
+            ..
+        }) => i.base10_parse::<usize>().ok(),
+        _ => None,
+    };
+    if lit(start) != Some(0) {
+        return Err(syn::Error::new_spanned(
+            start,
+            "indexed players are numbered from 0: `0..N`",
+        ));
+    }
+    let end = lit(end).ok_or_else(err)?;
+    let count = match r.limits {
+        syn::RangeLimits::HalfOpen(_) => end,
+        syn::RangeLimits::Closed(_) => end + 1,
+    };
+    if count == 0 {
+        return Err(syn::Error::new_spanned(
+            range,
+            "a player group needs at least one player",
+        ));
+    }
+    Ok(count)
+}
+
+/// `var a, b: [3], x: [6] over 0..=n, x[0] = x0;`
+fn parse_var_decl(input: ParseStream, player: &mut PlayerDef) -> syn::Result<()> {
+    let keyword = if input.peek(kw::var) {
+        input.parse::<kw::var>()?;
+        VarKeyword::Var
+    } else if input.peek(kw::state) {
+        input.parse::<kw::state>()?;
+        VarKeyword::State
+    } else {
+        input.parse::<kw::input>()?;
+        VarKeyword::Input
+    };
+    loop {
+        let name: Ident = input.parse()?;
+        if input.peek(syn::token::Bracket) {
+            let inner;
+            bracketed!(inner in input);
+            let stage: Expr = inner.parse()?;
+            input.parse::<Token![=]>()?;
+            let value: Expr = input.parse()?;
+            player.fixes.push(FixDecl {
+                var: name,
+                stage,
+                value,
+            });
+        } else {
+            let dim = if input.peek(Token![:]) {
+                input.parse::<Token![:]>()?;
+                let inner;
+                bracketed!(inner in input);
+                let lit: LitInt = inner.parse().map_err(|e| {
+                    syn::Error::new(
+                        e.span(),
+                        "the size of a variable must be an integer literal, as in `p: [3]`",
+                    )
+                })?;
+                Some((lit.base10_parse::<usize>()?, lit.span()))
+            } else {
+                None
+            };
+            let stages = if input.peek(kw::over) {
+                input.parse::<kw::over>()?;
+                Some(parse_range(input)?)
+            } else {
+                None
+            };
+            player.vars.push(VarDecl {
+                keyword,
+                name,
+                dim,
+                stages,
+            });
+        }
+        if input.peek(Token![;]) {
+            input.parse::<Token![;]>()?;
+            return Ok(());
+        }
+        input.parse::<Token![,]>()?;
+    }
+}
+
+/// `a..b` / `a..=b` with both ends.
+fn parse_range(input: ParseStream) -> syn::Result<RangeDef> {
+    let whole = Expr::parse_without_eager_brace(input)?;
+    range_def(whole)
+}
+
+fn range_def(whole: Expr) -> syn::Result<RangeDef> {
+    let Expr::Range(r) = &whole else {
+        return Err(syn::Error::new_spanned(
+            &whole,
+            "expected a range `a..b` or `a..=b`",
+        ));
+    };
+    let (Some(start), Some(end)) = (&r.start, &r.end) else {
+        return Err(syn::Error::new_spanned(
+            &whole,
+            "a range needs both ends: `a..b` or `a..=b`",
+        ));
+    };
+    let inclusive = matches!(r.limits, syn::RangeLimits::Closed(_));
+    Ok(RangeDef {
+        start: (**start).clone(),
+        end: (**end).clone(),
+        inclusive,
+        whole: whole.clone(),
+    })
+}
+
+/// Items of a block: `for` loops and statements ending in `;` (the last
+/// statement of a block may omit it).
+fn parse_items(input: ParseStream) -> syn::Result<Vec<Item>> {
+    let mut items = Vec::new();
+    while !input.is_empty() {
+        if input.peek(Token![for]) {
+            input.parse::<Token![for]>()?;
+            let var: Ident = input.parse()?;
+            input.parse::<Token![in]>()?;
+            let range = parse_range(input)?;
+            let body;
+            braced!(body in input);
+            let body = parse_items(&body)?;
+            items.push(Item::Loop(LoopDef { var, range, body }));
+            if input.peek(Token![;]) {
+                input.parse::<Token![;]>()?;
+            }
+        } else {
+            let stmt = statement_tokens(input)?;
+            if !stmt.is_empty() {
+                items.push(Item::Stmt(stmt));
+            }
+        }
+    }
+    Ok(items)
+}
+
+/// The tokens up to the next top-level `;` (consumed) or the end.
+fn statement_tokens(input: ParseStream) -> syn::Result<TokenStream> {
+    let mut tokens = TokenStream::new();
+    while !input.is_empty() && !input.peek(Token![;]) {
+        let tt: TokenTree = input.parse()?;
+        tokens.extend(std::iter::once(tt));
+    }
+    if input.peek(Token![;]) {
+        input.parse::<Token![;]>()?;
+    }
+    Ok(tokens)
+}
