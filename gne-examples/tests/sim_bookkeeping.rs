@@ -501,3 +501,35 @@ fn records_round_trip_through_json() {
     assert_eq!(back.solves, record.solves);
     assert_eq!(back.states.len(), record.states.len());
 }
+
+#[test]
+fn a_race_draws_as_a_trajectory_figure() {
+    use gne_examples::plot::Figure;
+    let track = Track::straight();
+    let initial = [
+        initial_state(&track, 1.0, 0.2, 1.5),
+        initial_state(&track, 0.0, -0.2, 2.0),
+    ];
+    let record = run_race(
+        &track,
+        &RaceConfig::default(),
+        initial,
+        [&mut constant(0.0, 0.0), &mut constant(1.0, 0.0)],
+    )
+    .unwrap();
+    let figure = record.trajectory_figure(&track, [1.0, 0.05], "straight race");
+    assert_eq!(figure.trajectories.len(), 2);
+    assert_eq!(figure.trajectories[1].alpha, 0.05);
+    assert_eq!(figure.trajectories[1].car, CAR_2);
+    assert_eq!(figure.trajectories[0].points.len(), 21);
+    assert_eq!(figure.trajectories[1].points[0], [0.0, -0.2]);
+    // Open track: drawn from 1 m behind the rearmost start (s = 0) to 1 m
+    // past the furthest finish (ego: 0 + 2 * 2 + 0.5 * 4 = 6).
+    let c = &figure.outline.centerline;
+    assert!(
+        (c[0][0] + 1.0).abs() < 1e-9 && (c.last().unwrap()[0] - 7.0).abs() < 1e-9,
+        "{:?}",
+        (c[0], c.last())
+    );
+    assert!(figure.render_svg().unwrap().contains("straight race"));
+}

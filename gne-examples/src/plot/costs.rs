@@ -5,8 +5,8 @@ use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::style::{
-    AXIS_COLOUR, GRID_COLOUR, NORMALIZED_COLOUR, linear_range, log_range, log_tick_label,
-    series_colour,
+    AXIS_COLOUR, GRID_COLOUR, NORMALIZED_COLOUR, linear_range, linear_tick_label, log_range,
+    log_tick_label, series_colour,
 };
 use super::{Figure, PlotError, check_alpha, check_finite, draw_error};
 
@@ -82,6 +82,7 @@ impl Figure for CostFigure {
                     .bold_line_style(GRID_COLOUR)
                     .x_labels(12)
                     .x_label_formatter(&log_tick_label)
+                    .y_label_formatter(&linear_tick_label)
                     .x_desc("alpha")
                     .y_desc(format!("J_{}", car + 1))
                     .draw()

@@ -3,7 +3,7 @@
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::style::{AXIS_COLOUR, AlphaColours, alpha_label, linear_range};
+use super::style::{AXIS_COLOUR, AlphaColours, alpha_label, linear_range, linear_tick_label};
 use super::{Figure, PlotError, check_alpha, check_finite, draw_error};
 
 /// One car's planned speed and steering at one `alpha`.
@@ -89,6 +89,8 @@ impl Figure for ProfileFigure {
                     chart
                         .configure_mesh()
                         .axis_style(AXIS_COLOUR)
+                        .x_label_formatter(&linear_tick_label)
+                        .y_label_formatter(&linear_tick_label)
                         .x_desc("t [s]")
                         .y_desc(*unit)
                         .draw()

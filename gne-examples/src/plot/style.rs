@@ -206,3 +206,13 @@ pub(crate) fn log_tick_label(value: &f64) -> String {
 
 /// Light grid lines, so that the data stand out.
 pub(crate) const GRID_COLOUR: RGBColor = RGBColor(238, 238, 238);
+
+/// Tick label on a linear axis: rounded to 1e-6, and never "-0".
+pub(crate) fn linear_tick_label(value: &f64) -> String {
+    let rounded = (value * 1e6).round() / 1e6;
+    if rounded == 0.0 {
+        "0".to_string()
+    } else {
+        format!("{rounded}")
+    }
+}

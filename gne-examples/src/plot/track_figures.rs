@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::style::{
     AXIS_COLOUR, AlphaColours, Bounds, CENTERLINE_COLOUR, EDGE_COLOUR, LOSS_COLOUR, WIN_COLOUR,
-    alpha_label,
+    alpha_label, linear_tick_label,
 };
 use super::{Figure, PlotError, check_alpha, check_finite, draw_error};
 use crate::track::Track;
@@ -174,6 +174,8 @@ fn track_panel<'a, 'b>(
     chart
         .configure_mesh()
         .axis_style(AXIS_COLOUR)
+        .x_label_formatter(&linear_tick_label)
+        .y_label_formatter(&linear_tick_label)
         .disable_mesh()
         .x_desc("X [m]")
         .y_desc("Y [m]")

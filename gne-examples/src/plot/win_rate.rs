@@ -4,7 +4,9 @@
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::style::{AXIS_COLOUR, GRID_COLOUR, log_range, log_tick_label, series_colour};
+use super::style::{
+    AXIS_COLOUR, GRID_COLOUR, linear_tick_label, log_range, log_tick_label, series_colour,
+};
 use super::{Figure, PlotError, check_alpha, check_finite, draw_error};
 
 /// One cell of a study grid.
@@ -82,6 +84,7 @@ impl Figure for WinRateFigure {
                 .bold_line_style(GRID_COLOUR)
                 .x_labels(12)
                 .x_label_formatter(&log_tick_label)
+                .y_label_formatter(&linear_tick_label)
                 .x_desc("ego alpha")
                 .y_desc("ego win rate")
                 .draw()
