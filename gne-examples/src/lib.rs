@@ -5,7 +5,9 @@
 //! plots. The `gne` binary exposes them on the command line.
 
 pub mod bicycle;
+pub mod games;
 pub mod plot;
+pub mod racing;
 pub mod sim;
 pub mod stats;
 pub mod study;

@@ -1,0 +1,45 @@
+//! `gne`: the paper's games, sweeps, races and studies on the command line.
+//!
+//! Every command prints a human-readable summary, or JSON with `--json`.
+
+mod output;
+mod small;
+mod sweep;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Generalized Nash equilibria of racing games, normalized and non-normalized.
+#[derive(Parser)]
+#[command(name = "gne", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// The paper's three-car example for car 3's weight `alpha`.
+    ThreeCars(small::ThreeCarsArgs),
+    /// Harker's game for player 2's weight `alpha` from a starting point.
+    Harker(small::HarkerArgs),
+    /// The racing game over a log-spaced alpha grid (paper figures 2 and 3).
+    Sweep(sweep::SweepArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::ThreeCars(args) => small::three_cars(&args),
+        Command::Harker(args) => small::harker(&args),
+        Command::Sweep(args) => sweep::sweep(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("gne: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,131 @@
+//! The closed-loop controller: each period a car solves its own racing game
+//! with its own belief of `alpha`, warm started from its previous plan
+//! shifted by one stage, and applies the first input of its plan.
+
+use std::time::Instant;
+
+use gne_core::game::{GameError, GameSolution, GameSolver, SharedWeights, Start, VariableBlock};
+
+use super::game::{RacingGame, RelaxedRacingGame};
+use super::plan::{shift_primal, shifted_start, zero_input_rollout};
+use crate::sim::{CarController, ControlStep, ControllerError, JointState, SolveOutcome};
+
+/// A car that plays the racing game each period.
+///
+/// Each period it shifts its previous plan by one stage (the zero-input
+/// rollout the first time) and solves the exact game from it, with the
+/// shifted multipliers too when the previous plan was an exact equilibrium.
+/// If that fails it solves the relaxed game ([`RelaxedRacingGame`], the
+/// collision constraint as a heavy penalty) and reports
+/// [`SolveOutcome::Relaxed`]; if that fails too it keeps the shifted plan and
+/// applies its first input — the next input of its last successful plan,
+/// zero if it never had one — and reports [`SolveOutcome::Failed`].
+pub struct GameController {
+    car: usize,
+    weights: SharedWeights,
+    exact: GameSolver<RacingGame>,
+    relaxed: GameSolver<RelaxedRacingGame>,
+    blocks: Vec<VariableBlock>,
+    num_vars: usize,
+    /// The last exact solution, if the last period solved the exact game.
+    last_exact: Option<GameSolution>,
+    /// The current plan's primal point, if the car ever had one.
+    plan: Option<Vec<f64>>,
+}
+
+impl GameController {
+    /// A controller for car `car` (0 or 1) that believes car 1 carries
+    /// `sigma` and car 2 `alpha * sigma` (`alpha = 1`: normalized).
+    ///
+    /// # Errors
+    /// [`GameError`] if the game cannot be built or `alpha` is not a positive
+    /// finite number.
+    pub fn new(game: RacingGame, car: usize, alpha: f64) -> Result<Self, GameError> {
+        if car > 1 {
+            return Err(GameError::InvalidParameter {
+                name: "car".into(),
+                reason: format!("the racing game has cars 0 and 1, not {car}"),
+            });
+        }
+        let relaxed = GameSolver::new(RelaxedRacingGame::relaxing(&game));
+        let mut exact = GameSolver::new(game);
+        let structure = exact.structure()?.clone();
+        let weights = SharedWeights::per_player(&structure, &[1.0, alpha])?;
+        Ok(Self {
+            car,
+            weights,
+            exact,
+            relaxed,
+            num_vars: structure.num_vars(),
+            blocks: structure.blocks,
+            last_exact: None,
+            plan: None,
+        })
+    }
+
+    /// This car's first input of primal plan `x`.
+    fn first_input(&self, x: &[f64]) -> [f64; 2] {
+        let u = self
+            .blocks
+            .iter()
+            .find(|b| b.player == self.car && b.name == "u")
+            .and_then(|b| b.index(0, 0));
+        u.map_or([0.0, 0.0], |i| [x[i], x[i + 1]])
+    }
+
+    /// Solves the exact game, then the relaxed one; updates the plan.
+    fn replan(&mut self, states: &JointState) -> Result<SolveOutcome, GameError> {
+        self.exact.game_mut().init = *states;
+        self.relaxed.game_mut().init = *states;
+        let model = self.exact.game().model();
+        let warm = match &self.plan {
+            Some(plan) => {
+                let mut x = plan.clone();
+                shift_primal(&model, &self.blocks, &mut x);
+                x
+            }
+            None => zero_input_rollout(&model, &self.blocks, self.num_vars),
+        };
+        let full = self
+            .last_exact
+            .take()
+            .map(|prev| shifted_start(&model, &prev));
+        let start = full.as_deref().map_or(Start::Primal(&warm), Start::Full);
+        let solution = self.exact.solve(&self.weights, start)?;
+        if solution.is_solved() {
+            self.plan = Some(solution.x.clone());
+            self.last_exact = Some(solution);
+            return Ok(SolveOutcome::Solved);
+        }
+        let normalized = SharedWeights::normalized(self.relaxed.structure()?);
+        let relaxed = self.relaxed.solve(&normalized, Start::Primal(&warm))?;
+        if relaxed.is_solved() {
+            self.plan = Some(relaxed.x);
+            return Ok(SolveOutcome::Relaxed);
+        }
+        if self.plan.is_some() {
+            self.plan = Some(warm);
+        }
+        Ok(SolveOutcome::Failed)
+    }
+}
+
+impl CarController for GameController {
+    fn control(
+        &mut self,
+        _period: usize,
+        states: &JointState,
+    ) -> Result<ControlStep, ControllerError> {
+        let began = Instant::now();
+        let outcome = self.replan(states).map_err(ControllerError::new)?;
+        let input = self
+            .plan
+            .as_deref()
+            .map_or([0.0, 0.0], |x| self.first_input(x));
+        Ok(ControlStep {
+            input,
+            outcome,
+            solve_time_s: began.elapsed().as_secs_f64(),
+        })
+    }
+}

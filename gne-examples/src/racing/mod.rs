@@ -1,0 +1,10 @@
+//! The two-car racing game: its definition, starting points, the closed-loop
+//! controller and the `alpha` sweeps of the paper's figures 2 and 3.
+
+pub mod controller;
+pub mod game;
+pub mod plan;
+pub mod sweep;
+
+pub use controller::GameController;
+pub use game::{RacingGame, RelaxedRacingGame};

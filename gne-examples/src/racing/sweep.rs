@@ -1,0 +1,302 @@
+//! The `alpha` sweeps of the paper's figures 2 and 3: the racing game solved
+//! over a log-spaced grid of car 2's weight, by continuation in both
+//! directions and from cold starts, every point certified, points grouped
+//! into branches (families of equilibria).
+
+use serde::Serialize;
+
+use gne_core::game::{
+    CertificateSettings, GameError, GameSolution, GameSolver, SharedWeights, Start, SweepPass,
+    SweepSettings, VariableBlock, certify_solution, sweep,
+};
+
+use super::game::{DEFAULT_HORIZON, RacingGame};
+use super::plan::zero_input_rollout;
+use crate::bicycle::initial_state;
+use crate::track::Track;
+
+/// Which track a sweep runs on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum SweepTrack {
+    /// The straight track.
+    Straight,
+    /// The constant-curvature left turn of radius 1.2.
+    Curve,
+}
+
+impl SweepTrack {
+    /// The track itself.
+    pub fn track(self) -> Track {
+        match self {
+            Self::Straight => Track::straight(),
+            Self::Curve => Track::curve(),
+        }
+    }
+}
+
+/// What to sweep.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepConfig {
+    /// The track.
+    pub track: SweepTrack,
+    /// Smallest `alpha` (car 2 most aggressive).
+    pub alpha_min: f64,
+    /// Largest `alpha`.
+    pub alpha_max: f64,
+    /// Number of log-spaced values (at least 2).
+    pub count: usize,
+    /// Horizon `N`.
+    pub horizon: usize,
+    /// Top speeds of the cars.
+    pub v_max: [f64; 2],
+}
+
+impl SweepConfig {
+    /// The spec's qualitative example on `track`: `alpha` in `[0.05, 20]`,
+    /// 25 values, `N = 10`, both top speeds 3.
+    pub fn paper(track: SweepTrack) -> Self {
+        Self {
+            track,
+            alpha_min: 0.05,
+            alpha_max: 20.0,
+            count: 25,
+            horizon: DEFAULT_HORIZON,
+            v_max: [3.0, 3.0],
+        }
+    }
+
+    /// The log-spaced `alpha` values.
+    ///
+    /// # Errors
+    /// [`GameError::InvalidParameter`] unless `0 < alpha_min <= alpha_max`, both
+    /// finite, and `count >= 2` (or `count == 1` with equal ends).
+    pub fn alphas(&self) -> Result<Vec<f64>, GameError> {
+        let bad = |reason: String| GameError::InvalidParameter {
+            name: "alpha range".into(),
+            reason,
+        };
+        let ok = |a: f64| a.is_finite() && a > 0.0;
+        if !ok(self.alpha_min) || !ok(self.alpha_max) || self.alpha_min > self.alpha_max {
+            return Err(bad(format!(
+                "need 0 < alpha_min <= alpha_max, both finite; got [{}, {}]",
+                self.alpha_min, self.alpha_max
+            )));
+        }
+        match self.count {
+            0 => Err(bad("count must be at least 1".into())),
+            1 => Ok(vec![self.alpha_min]),
+            n => {
+                let (lo, hi) = (self.alpha_min.ln(), self.alpha_max.ln());
+                Ok((0..n)
+                    .map(|k| (lo + (hi - lo) * k as f64 / (n - 1) as f64).exp())
+                    .collect())
+            }
+        }
+    }
+}
+
+/// The spec's qualitative initial states: car 1 ahead and slower
+/// (`s = 1, e_y = 0, v = 1.5`), car 2 behind and faster (`s = 0.4, e_y = 0.05, v = 2.5`).
+pub fn qualitative_initial_states(track: &Track) -> [[f64; 6]; 2] {
+    [
+        initial_state(track, 1.0, 0.0, 1.5),
+        initial_state(track, 0.4, 0.05, 2.5),
+    ]
+}
+
+/// Both cars' planned trajectories at one equilibrium.
+#[derive(Debug, Clone, Serialize)]
+pub struct PlannedTrajectories {
+    /// `[X, Y]` at stages `0..=N`, per car.
+    pub positions: [Vec<[f64; 2]>; 2],
+    /// Lateral offset `e_y` at stages `0..=N`, per car.
+    pub lateral: [Vec<f64>; 2],
+    /// Speed at stages `0..=N`, per car.
+    pub speed: [Vec<f64>; 2],
+    /// Steering angle at stages `0..N`, per car.
+    pub steering: [Vec<f64>; 2],
+}
+
+/// One solve of the sweep.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepPointReport {
+    /// Car 2's weight (car 1's is 1).
+    pub alpha: f64,
+    /// The family the point belongs to (see [`branch_label`]); `"unsolved"` if the solve failed.
+    pub branch: String,
+    /// How the solve was started: `forward`, `backward` (continuation) or `cold`.
+    pub pass: SweepPass,
+    /// The solver's status.
+    pub status: gne_core::solver::SolveStatus,
+    /// Whether every car is best-responding. A point that solves the KKT
+    /// system but fails this is *not* an equilibrium.
+    pub certified: bool,
+    /// Largest improvement a car found by re-solving its own problem.
+    pub max_improvement: Option<f64>,
+    /// `[J1, J2]`.
+    pub cost: [f64; 2],
+    /// Final arc lengths `[s1, s2]`.
+    pub s_final: [f64; 2],
+    /// The shared fictitious multipliers `sigma` (one per stage).
+    pub sigma: Vec<f64>,
+    /// Newton iterations.
+    pub iterations: usize,
+    /// Solve wall time (ms).
+    pub solve_ms: f64,
+    /// The planned trajectories.
+    pub trajectories: PlannedTrajectories,
+}
+
+/// All points of a sweep.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepReport {
+    /// What was swept.
+    pub config: SweepConfig,
+    /// Every solve, continuation passes first, then cold starts.
+    pub points: Vec<SweepPointReport>,
+}
+
+impl SweepReport {
+    /// The distinct branch labels among solved points, in order of appearance.
+    pub fn branches(&self) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        for p in self.points.iter().filter(|p| p.branch != "unsolved") {
+            if !out.contains(&p.branch) {
+                out.push(p.branch.clone());
+            }
+        }
+        out
+    }
+}
+
+fn block<'a>(blocks: &'a [VariableBlock], car: usize, name: &str) -> &'a VariableBlock {
+    blocks
+        .iter()
+        .find(|b| b.player == car && b.name == name)
+        .expect("the racing game declares x and u for every car")
+}
+
+fn trajectories(solution: &GameSolution, horizon: usize) -> PlannedTrajectories {
+    let series = |car: usize, name: &str, stages: std::ops::Range<usize>, j: usize| -> Vec<f64> {
+        let b = block(&solution.blocks, car, name);
+        stages
+            .filter_map(|k| b.index(k, j))
+            .map(|i| solution.x[i])
+            .collect()
+    };
+    let cars = |f: &dyn Fn(usize) -> Vec<f64>| [f(0), f(1)];
+    let xs = cars(&|c| series(c, "x", 0..horizon + 1, 4));
+    let ys = cars(&|c| series(c, "x", 0..horizon + 1, 5));
+    let zip = |c: usize| xs[c].iter().zip(&ys[c]).map(|(&x, &y)| [x, y]).collect();
+    PlannedTrajectories {
+        positions: [zip(0), zip(1)],
+        lateral: cars(&|c| series(c, "x", 0..horizon + 1, 3)),
+        speed: cars(&|c| series(c, "x", 0..horizon + 1, 0)),
+        steering: cars(&|c| series(c, "u", 0..horizon, 1)),
+    }
+}
+
+/// The branch of an equilibrium: which car ends on the left (on the curve,
+/// a left turn, that is the inside). Car 2 left of car 1 at the last stage:
+/// `car2_inside` on the curve, `car2_left` on the straight.
+pub fn branch_label(track: SweepTrack, trajectories: &PlannedTrajectories) -> String {
+    let last = |c: usize| trajectories.lateral[c].last().copied().unwrap_or(0.0);
+    let car2_left = last(1) > last(0);
+    match (track, car2_left) {
+        (SweepTrack::Curve, true) => "car2_inside".into(),
+        (SweepTrack::Curve, false) => "car1_inside".into(),
+        (SweepTrack::Straight, true) => "car2_left".into(),
+        (SweepTrack::Straight, false) => "car2_right".into(),
+    }
+}
+
+/// Runs the sweep: continuation forward and backward over the `alpha`
+/// grid from the zero-input rollout, then every `alpha` from the
+/// zero-input rollout (cold), each converged point certified with the
+/// rollout as an extra best-response start.
+///
+/// # Errors
+/// [`GameError`] for an invalid configuration.
+pub fn run_sweep(config: &SweepConfig) -> Result<SweepReport, GameError> {
+    let alphas = config.alphas()?;
+    let track = config.track.track();
+    let init = qualitative_initial_states(&track);
+    let mut solver = GameSolver::new(RacingGame::new(track, init, config.v_max, config.horizon));
+    let structure = solver.structure()?.clone();
+    let rollout = zero_input_rollout(
+        &solver.game().model(),
+        &structure.blocks,
+        structure.num_vars(),
+    );
+    let weights: Vec<SharedWeights> = alphas
+        .iter()
+        .map(|&a| SharedWeights::per_player(&structure, &[1.0, a]))
+        .collect::<Result<_, _>>()?;
+    let certificate = CertificateSettings::default();
+    let settings = SweepSettings {
+        both_directions: true,
+        cold_starts: false,
+        certificate: None,
+    };
+    let continuation = sweep(&mut solver, &weights, Start::Primal(&rollout), &settings)?;
+    let mut solved: Vec<(SweepPass, f64, GameSolution)> = continuation
+        .points
+        .into_iter()
+        .map(|p| (p.pass, alphas[p.index], p.solution))
+        .collect();
+    for (w, &alpha) in weights.iter().zip(&alphas) {
+        solved.push((
+            SweepPass::Cold,
+            alpha,
+            solver.solve(w, Start::Primal(&rollout))?,
+        ));
+    }
+    let extra = [rollout];
+    let mut points = Vec::with_capacity(solved.len());
+    for (pass, alpha, solution) in solved {
+        let cert = if solution.is_solved() {
+            Some(certify_solution(
+                solver.game(),
+                &solution,
+                &certificate,
+                &extra,
+            )?)
+        } else {
+            None
+        };
+        let traj = trajectories(&solution, config.horizon);
+        let branch = if solution.is_solved() {
+            branch_label(config.track, &traj)
+        } else {
+            "unsolved".into()
+        };
+        let s_final = [
+            traj_s(&solution, 0, config.horizon),
+            traj_s(&solution, 1, config.horizon),
+        ];
+        points.push(SweepPointReport {
+            alpha,
+            branch,
+            pass,
+            status: solution.report.status,
+            certified: cert.as_ref().is_some_and(|c| c.certified),
+            max_improvement: cert.as_ref().map(|c| c.max_improvement()),
+            cost: [solution.costs[0], solution.costs[1]],
+            s_final,
+            sigma: solution.sigma.clone(),
+            iterations: solution.report.iterations,
+            solve_ms: solution.report.elapsed.as_secs_f64() * 1e3,
+            trajectories: traj,
+        });
+    }
+    Ok(SweepReport {
+        config: config.clone(),
+        points,
+    })
+}
+
+fn traj_s(solution: &GameSolution, car: usize, horizon: usize) -> f64 {
+    let b = block(&solution.blocks, car, "x");
+    b.index(horizon, 2).map_or(f64::NAN, |i| solution.x[i])
+}
