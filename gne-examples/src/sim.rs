@@ -29,6 +29,7 @@
 //! assert!(record.outcome.ego_wins);
 //! ```
 
+mod fallback;
 mod lane_keeping;
 
 use serde::{Deserialize, Serialize};
@@ -38,6 +39,7 @@ use crate::bicycle::{self, index};
 use crate::plot::{TrackOutline, TrajectoryFigure, TrajectoryLine};
 use crate::track::Track;
 
+pub use fallback::FallbackPlan;
 pub use lane_keeping::LaneKeeping;
 
 /// Index of car 1, the opponent in the study.
@@ -352,7 +354,10 @@ impl RaceRecord {
         let outline = if track.is_closed() {
             TrackOutline::whole(track)
         } else {
-            let s = self.states.iter().flat_map(|j| [j[0][index::S], j[1][index::S]]);
+            let s = self
+                .states
+                .iter()
+                .flat_map(|j| [j[0][index::S], j[1][index::S]]);
             let (lo, hi) = s.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
                 (lo.min(s), hi.max(s))
             });

@@ -533,3 +533,61 @@ fn a_race_draws_as_a_trajectory_figure() {
     );
     assert!(figure.render_svg().unwrap().contains("straight race"));
 }
+
+/// A controller that "solves" a plan of three inputs only at the periods in
+/// `solved`, and otherwise falls back through `FallbackPlan`.
+struct Planner {
+    solved: Vec<usize>,
+    fallback: gne_examples::sim::FallbackPlan,
+}
+
+impl CarController for Planner {
+    fn control(&mut self, period: usize, _: &JointState) -> Result<ControlStep, ControllerError> {
+        if self.solved.contains(&period) {
+            let k = period as f64;
+            let plan = [[k, 0.0], [k + 0.1, 0.0], [k + 0.2, 0.0]];
+            self.fallback.remember(&plan);
+            Ok(ControlStep {
+                input: plan[0],
+                outcome: SolveOutcome::Solved,
+                solve_time_s: 0.0,
+            })
+        } else {
+            let input = self.fallback.next_input();
+            Ok(ControlStep {
+                input,
+                outcome: SolveOutcome::Failed,
+                solve_time_s: 0.0,
+            })
+        }
+    }
+}
+
+#[test]
+fn failed_solves_apply_the_rest_of_the_last_plan_then_zero() {
+    let track = Track::straight();
+    let initial = [
+        initial_state(&track, 5.0, 0.3, 1.0),
+        initial_state(&track, 0.0, -0.3, 1.0),
+    ];
+    let config = RaceConfig {
+        duration: 0.8,
+        ..RaceConfig::default()
+    };
+    let mut car1 = Planner {
+        solved: vec![1, 5],
+        fallback: Default::default(),
+    };
+    let record = run_race(
+        &track,
+        &config,
+        initial,
+        [&mut car1, &mut constant(0.0, 0.0)],
+    )
+    .unwrap();
+    let applied: Vec<f64> = record.inputs.iter().map(|u| u[0][0]).collect();
+    // Period 0: no plan yet; 1: solved (1.0); 2, 3: rest of it; 4: used up;
+    // 5: solved (2.1 after clipping 5.0); 6, 7: rest of it (clipped).
+    assert_eq!(applied, [0.0, 1.0, 1.1, 1.2, 0.0, 2.1, 2.1, 2.1]);
+    assert_eq!(record.outcome.failures[0], 6);
+}
