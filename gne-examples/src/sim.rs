@@ -29,7 +29,6 @@
 //! assert!(record.outcome.ego_wins);
 //! ```
 
-mod fallback;
 mod lane_keeping;
 
 use serde::{Deserialize, Serialize};
@@ -39,7 +38,6 @@ use crate::bicycle::{self, index};
 use crate::plot::{TrackOutline, TrajectoryFigure, TrajectoryLine};
 use crate::track::Track;
 
-pub use fallback::FallbackPlan;
 pub use lane_keeping::LaneKeeping;
 
 /// Index of car 1, the opponent in the study.
