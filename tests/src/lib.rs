@@ -1,6 +1,11 @@
 //! Example games written with `game!`, shared by the integration tests in
-//! `tests/tests/` (and by the drift check of `docs/generated/`).
+//! `tests/tests/` (and by the drift check of `docs/generated/`), and the
+//! independent checks those tests run on them.
 #![warn(missing_docs)]
 
+pub mod check;
+pub mod harker;
+pub mod lifting;
 pub mod racing;
 pub mod three_cars;
+pub mod unicycles;
