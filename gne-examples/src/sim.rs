@@ -36,6 +36,7 @@ use thiserror::Error;
 
 use crate::bicycle::{self, index};
 use crate::plot::{TrackOutline, TrajectoryFigure, TrajectoryLine};
+use crate::racing::game::{ACCEL_LIMIT, STEER_LIMIT};
 use crate::track::Track;
 
 pub use lane_keeping::LaneKeeping;
@@ -120,8 +121,8 @@ impl Default for InputBounds {
     /// The racing game's bounds: `a in [-2.1, 2.1]`, `delta in [-0.436, 0.436]`.
     fn default() -> Self {
         Self {
-            lower: [-2.1, -0.436],
-            upper: [2.1, 0.436],
+            lower: [-ACCEL_LIMIT, -STEER_LIMIT],
+            upper: [ACCEL_LIMIT, STEER_LIMIT],
         }
     }
 }
