@@ -152,6 +152,13 @@ fn bench_model(c: &mut Criterion) {
     g.bench_function("Dual2SVec64<14>", |b| {
         b.iter(|| rk4_step(&track, black_box(&x2), black_box(&u2), GAME_DT))
     });
+    // Only x_k and u_k feed the step: an element over those 8 variables.
+    let d8: [Dual2SVec64<8>; 8] =
+        std::array::from_fn(|i| Dual2SVec64::<8>::from_re(z[i]).derivative(i));
+    let (x8, u8) = ([d8[0], d8[1], d8[2], d8[3], d8[4], d8[5]], [d8[6], d8[7]]);
+    g.bench_function("Dual2SVec64<8>", |b| {
+        b.iter(|| rk4_step(&track, black_box(&x8), black_box(&u8), GAME_DT))
+    });
     g.bench_function("naive f64", |b| {
         b.iter(|| naive.rk4(black_box(&x), black_box(&u), GAME_DT))
     });

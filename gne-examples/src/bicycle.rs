@@ -135,7 +135,10 @@ fn rates<D: DualNum<Primitive = f64> + Copy>(
     let (kappa, theta) = track.curvature_and_heading(s);
     let phi = e_psi + steer.beta;
     let (sin_phi, cos_phi) = phi.sin_cos();
-    let s_dot = v * cos_phi / (D::from(1.0) - e_y * kappa);
+    // 1 / (1 - e_y kappa) as a reciprocal and two products: cheaper than a
+    // quotient under second-order duals.
+    let inv = (-(e_y * kappa) + 1.0).recip();
+    let s_dot = v * (cos_phi * inv);
     let (sin_g, cos_g) = (theta + phi).sin_cos();
     Rates {
         e_psi: v * steer.sin_beta_over_lr - kappa * s_dot,

@@ -5,18 +5,24 @@
 //! scalar function `f` applied to `x` is *exactly* its Taylor polynomial
 //! `f(x0) + f'(x0) d + f''(x0) d^2 / 2 + ...` of degree `n`. Computing the
 //! Taylor coefficients in `f64` and combining them with the powers of `d`
-//! costs one dual-dual product (for second order) however complicated `f`
+//! costs one unary chain rule (for second order) however complicated `f`
 //! is, which is what makes the many logistic terms of the smoothed curvature
 //! cheap inside Newton iterations.
 
 use num_dual::DualNum;
 
-/// Powers of the displacement `d = x - x0` of a dual number from its real part.
+/// Powers of the displacement `d = x - x0` of a dual number from its real
+/// part, divided by their factorials.
+///
+/// `d^2 / 2 = cosh(d) - 1` and `d^3 / 6 = sinh(d) - d` exactly (the higher
+/// terms vanish for orders up to three): one unary chain rule each, which
+/// for second-order vector duals costs one outer product instead of the two
+/// of `d * d`.
 #[derive(Clone, Copy)]
 pub(crate) struct Powers<D> {
     d: D,
-    d2: Option<D>,
-    d3: Option<D>,
+    half_d2: Option<D>,
+    sixth_d3: Option<D>,
 }
 
 impl<D: DualNum<Primitive = f64> + Copy> Powers<D> {
@@ -25,27 +31,17 @@ impl<D: DualNum<Primitive = f64> + Copy> Powers<D> {
     #[inline]
     pub(crate) fn new(x: D) -> Option<Self> {
         let d = x - x.re();
-        match D::NDERIV {
-            0 | 1 => Some(Self {
-                d,
-                d2: None,
-                d3: None,
-            }),
-            2 => Some(Self {
-                d,
-                d2: Some(d * d),
-                d3: None,
-            }),
-            3 => {
-                let d2 = d * d;
-                Some(Self {
-                    d,
-                    d2: Some(d2),
-                    d3: Some(d2 * d),
-                })
-            }
-            _ => None,
-        }
+        let (half_d2, sixth_d3) = match D::NDERIV {
+            0 | 1 => (None, None),
+            2 => (Some(d.cosh() - 1.0), None),
+            3 => (Some(d.cosh() - 1.0), Some(d.sinh() - d)),
+            _ => return None,
+        };
+        Some(Self {
+            d,
+            half_d2,
+            sixth_d3,
+        })
     }
 
     /// `f(x)` from `c = [f(x0), f'(x0), f''(x0), f'''(x0)]`.
@@ -55,11 +51,11 @@ impl<D: DualNum<Primitive = f64> + Copy> Powers<D> {
             return D::from(c[0]);
         }
         let mut r = self.d * c[1] + c[0];
-        if let Some(d2) = self.d2 {
-            r += d2 * (c[2] * 0.5);
+        if let Some(h2) = self.half_d2 {
+            r += h2 * c[2];
         }
-        if let Some(d3) = self.d3 {
-            r += d3 * (c[3] / 6.0);
+        if let Some(s3) = self.sixth_d3 {
+            r += s3 * c[3];
         }
         r
     }
