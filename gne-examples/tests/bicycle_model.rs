@@ -174,9 +174,12 @@ fn plant_with_ten_substeps_is_close_to_one_step_but_not_equal() {
     assert_eq!(simulate(&track, x, u, GAME_DT, 0), x);
 }
 
+/// Value, Jacobian and Hessians of the 6 outputs w.r.t. 8 inputs.
+type StepDerivatives = ([f64; 6], [[f64; 8]; 6], [[[f64; 8]; 8]; 6]);
+
 /// Value, Jacobian (6 x 8) and Hessians of `rk4_step` w.r.t. `(x, u)` from
 /// second-order duals.
-fn dual_step(track: &Track, z: [f64; 8]) -> ([f64; 6], [[f64; 8]; 6], [[[f64; 8]; 8]; 6]) {
+fn dual_step(track: &Track, z: [f64; 8]) -> StepDerivatives {
     let v: [Dual2SVec64<8>; 8] = std::array::from_fn(|i| Dual2SVec64::from_re(z[i]).derivative(i));
     let x = [v[0], v[1], v[2], v[3], v[4], v[5]];
     let r = rk4_step(track, &x, &[v[6], v[7]], GAME_DT);

@@ -12,6 +12,7 @@ fn simpson(track: &Track, a: f64, b: f64) -> [f64; 2] {
         let t: f64 = track.heading(s);
         [t.cos(), t.sin()]
     }
+    #[allow(clippy::too_many_arguments)]
     fn rec(
         track: &Track,
         a: f64,

@@ -287,7 +287,8 @@ pub(crate) fn validate(desc: &TrackDescription) -> Result<(), TrackError> {
     }
     let knots = (length + 200.0 * desc.smoothing_width)
         / super::centerline::knot_spacing(desc.smoothing_width);
-    if !(knots <= MAX_TABLE_KNOTS as f64) {
+    // Length and width are finite and positive here, so `knots` is a number.
+    if knots > MAX_TABLE_KNOTS as f64 {
         return Err(TrackError::TableTooLarge {
             knots: knots.min(usize::MAX as f64) as usize,
             max: MAX_TABLE_KNOTS,

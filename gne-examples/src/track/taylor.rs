@@ -148,9 +148,9 @@ mod tests {
 
     #[test]
     fn jet_matches_naive_formulas_where_they_are_accurate() {
-        for z in [-5.0, -1.3, -0.2, 0.0, 0.4, 2.0, 7.5] {
+        for z in [-5.0_f64, -1.3, -0.2, 0.0, 0.4, 2.0, 7.5] {
             let j = LogisticJet::at(z);
-            let s = 1.0 / (1.0 + (-z as f64).exp());
+            let s = 1.0 / (1.0 + (-z).exp());
             assert!((j.sigma - s).abs() < 1e-15);
             assert!((j.d1 - s * (1.0 - s)).abs() < 1e-15);
             assert!((j.d2 - s * (1.0 - s) * (1.0 - 2.0 * s)).abs() < 1e-15);
