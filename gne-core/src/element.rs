@@ -218,6 +218,115 @@ pub fn evaluate<const K: usize, const M: usize, E: ElementFn<K, M>>(
     out.check_finite(order)
 }
 
+/// An element whose last `L` variables enter linearly with constant
+/// coefficients: `g(v) = f(v[..N]) + A v[N..]`.
+///
+/// The typical case is a dynamics constraint `x_{k+1} = f(x_k, u_k)`: the
+/// next state appears only as `x_{k+1} - f(..)`, so only the `N` variables of
+/// `x_k, u_k` need dual numbers. Second-order dual numbers cost `O(K^2)` per
+/// operation, so leaving the linear part out is the single biggest saving
+/// for such elements. [`evaluate_split`] writes the same [`ElementOutput`]
+/// as [`evaluate`] would for the whole `N + L` variables.
+pub trait SplitElementFn<const N: usize, const L: usize, const M: usize> {
+    /// The nonlinear part `f`, of the first `N` variables.
+    fn eval_nonlinear<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D; N]) -> [D; M];
+    /// The coefficients `A` (`M x L`) of the linear part.
+    fn linear_coefficients(&self) -> [[f64; L]; M];
+}
+
+/// Adapts the nonlinear part of a [`SplitElementFn`] to [`ElementFn`].
+struct NonlinearPart<'a, E, const L: usize>(&'a E);
+
+impl<const N: usize, const L: usize, const M: usize, E: SplitElementFn<N, L, M>> ElementFn<N, M>
+    for NonlinearPart<'_, E, L>
+{
+    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D; N]) -> [D; M] {
+        self.0.eval_nonlinear(v)
+    }
+}
+
+/// Evaluates a [`SplitElementFn`] at `x` (length `N + L`) to the requested
+/// order: dual numbers over the first `N` variables only, the linear part
+/// added exactly.
+///
+/// # Errors
+/// [`NonFiniteElement`] if a value or derivative is NaN or infinite.
+///
+/// # Panics
+/// If `x.len() != N + L` or `out` is too small (a programming error, as for
+/// [`evaluate`]).
+///
+/// ```
+/// use gne_core::element::{evaluate_split, DerivativeOrder, ElementOutput, SplitElementFn};
+/// use num_dual::DualNum;
+///
+/// /// `next - a * a` for variables `[a, next]`.
+/// struct Step;
+/// impl SplitElementFn<1, 1, 1> for Step {
+///     fn eval_nonlinear<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D; 1]) -> [D; 1] {
+///         [-(v[0] * v[0])]
+///     }
+///     fn linear_coefficients(&self) -> [[f64; 1]; 1] {
+///         [[1.0]]
+///     }
+/// }
+/// let mut out = ElementOutput::new(2, 1);
+/// evaluate_split(&Step, &[3.0, 10.0], DerivativeOrder::Hessian, &mut out).unwrap();
+/// assert_eq!(out.value(0), 1.0);
+/// assert_eq!((out.jacobian(0, 0), out.jacobian(0, 1)), (-6.0, 1.0));
+/// assert_eq!((out.hessian(0, 0, 0), out.hessian(0, 1, 1)), (-2.0, 0.0));
+/// ```
+pub fn evaluate_split<const N: usize, const L: usize, const M: usize, E>(
+    element: &E,
+    x: &[f64],
+    order: DerivativeOrder,
+    out: &mut ElementOutput,
+) -> Result<(), NonFiniteElement>
+where
+    E: SplitElementFn<N, L, M>,
+{
+    let k = N + L;
+    assert_eq!(x.len(), k, "element expects {k} variables");
+    assert!(
+        out.fits(k, M),
+        "element output buffer too small for {k} vars, {M} outputs"
+    );
+    let (nonlinear, linear) = x.split_at(N);
+    // Evaluate the nonlinear part into the front of the buffers, then spread
+    // it to the full width from the back so nothing is overwritten early.
+    evaluate(&NonlinearPart::<E, L>(element), nonlinear, order, out)?;
+    let a = element.linear_coefficients();
+    out.vars = k;
+    for c in 0..M {
+        out.values[c] += (0..L).map(|j| a[c][j] * linear[j]).sum::<f64>();
+    }
+    if order == DerivativeOrder::Hessian {
+        for c in (0..M).rev() {
+            for i in (0..k).rev() {
+                for j in (0..k).rev() {
+                    out.hessians[(c * k + i) * k + j] = if i < N && j < N {
+                        out.hessians[(c * N + i) * N + j]
+                    } else {
+                        0.0
+                    };
+                }
+            }
+        }
+    }
+    if order != DerivativeOrder::Value {
+        for c in (0..M).rev() {
+            for j in (0..k).rev() {
+                out.jacobian[c * k + j] = if j < N {
+                    out.jacobian[c * N + j]
+                } else {
+                    a[c][j - N]
+                };
+            }
+        }
+    }
+    out.check_finite(order)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -307,5 +416,63 @@ mod tests {
         let err = evaluate(&Log, &[-1.0], DerivativeOrder::Gradient, &mut out).unwrap_err();
         assert_eq!(err.output, 0);
         assert!(evaluate(&Log, &[2.0], DerivativeOrder::Value, &mut out).is_ok());
+    }
+
+    /// `[next0 - x y, next1 + 2 next0 - sin x]` over `[x, y | next0, next1]`.
+    struct Split;
+    impl SplitElementFn<2, 2, 2> for Split {
+        fn eval_nonlinear<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D; 2]) -> [D; 2] {
+            [-(v[0] * v[1]), -v[0].sin()]
+        }
+        fn linear_coefficients(&self) -> [[f64; 2]; 2] {
+            [[1.0, 0.0], [2.0, 1.0]]
+        }
+    }
+
+    /// The same function with every variable dual.
+    struct Whole;
+    impl ElementFn<4, 2> for Whole {
+        fn eval<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D; 4]) -> [D; 2] {
+            [v[2] - v[0] * v[1], v[3] + v[2] * 2.0 - v[0].sin()]
+        }
+    }
+
+    #[test]
+    fn split_evaluation_equals_whole_evaluation() {
+        let x = [0.3, -1.7, 2.5, 0.9];
+        for order in [
+            DerivativeOrder::Value,
+            DerivativeOrder::Gradient,
+            DerivativeOrder::Hessian,
+        ] {
+            let (mut split, mut whole) = (ElementOutput::new(4, 2), ElementOutput::new(4, 2));
+            // Dirty the split buffer first: every entry must be rewritten.
+            evaluate(
+                &Whole,
+                &[9.0, 9.0, 9.0, 9.0],
+                DerivativeOrder::Hessian,
+                &mut split,
+            )
+            .unwrap();
+            evaluate_split(&Split, &x, order, &mut split).unwrap();
+            evaluate(&Whole, &x, order, &mut whole).unwrap();
+            assert_eq!(split.vars(), 4);
+            for c in 0..2 {
+                assert!((split.value(c) - whole.value(c)).abs() < 1e-15);
+                if order == DerivativeOrder::Value {
+                    continue;
+                }
+                for i in 0..4 {
+                    assert!((split.jacobian(c, i) - whole.jacobian(c, i)).abs() < 1e-15);
+                    if order == DerivativeOrder::Hessian {
+                        for j in 0..4 {
+                            assert!(
+                                (split.hessian(c, i, j) - whole.hessian(c, i, j)).abs() < 1e-15
+                            );
+                        }
+                    }
+                }
+            }
+        }
     }
 }
