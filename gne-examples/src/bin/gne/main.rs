@@ -3,7 +3,9 @@
 //! Every command prints a human-readable summary, or JSON with `--json`.
 
 mod output;
+mod race;
 mod small;
+mod study;
 mod sweep;
 
 use std::process::ExitCode;
@@ -26,6 +28,12 @@ enum Command {
     Harker(small::HarkerArgs),
     /// The racing game over a log-spaced alpha grid (paper figures 2 and 3).
     Sweep(sweep::SweepArgs),
+    /// One closed-loop race from the study's distribution.
+    Race(race::RaceArgs),
+    /// The closed-loop Monte Carlo study (paper table I): scenario A vs B.
+    Study(study::StudyArgs),
+    /// The study over race lengths 2, 4, 6 s and ego alpha 0.05, 0.2, 1, 5.
+    StudyGrid(study::GridArgs),
 }
 
 fn main() -> ExitCode {
@@ -34,6 +42,9 @@ fn main() -> ExitCode {
         Command::ThreeCars(args) => small::three_cars(&args),
         Command::Harker(args) => small::harker(&args),
         Command::Sweep(args) => sweep::sweep(&args),
+        Command::Race(args) => race::race(&args),
+        Command::Study(args) => study::study(&args),
+        Command::StudyGrid(args) => study::grid(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
