@@ -317,3 +317,34 @@ fn initial_state_places_the_car_from_the_track_geometry() {
     let c = track.centerline(y[2]);
     assert!((y[4] - c[0]).abs() < 1e-9 && (y[5] - c[1]).abs() < 1e-9);
 }
+
+#[test]
+fn continuous_model_derivatives_match_finite_differences() {
+    let track = Track::l_track();
+    let (x, u) = busy_state(&track);
+    let z = [x[0], x[1], x[2], x[3], x[4], x[5], u[0], u[1]];
+    let f = |z: [f64; 8]| derivative(&track, &[z[0], z[1], z[2], z[3], z[4], z[5]], &[z[6], z[7]]);
+    let v: [Dual2SVec64<8>; 8] = std::array::from_fn(|i| Dual2SVec64::from_re(z[i]).derivative(i));
+    let r = derivative(&track, &[v[0], v[1], v[2], v[3], v[4], v[5]], &[v[6], v[7]]);
+    let h = 1e-5;
+    for i in 0..8 {
+        let (mut zp, mut zm) = (z, z);
+        zp[i] += h;
+        zm[i] -= h;
+        let (fp, fm, f0) = (f(zp), f(zm), f(z));
+        for c in 0..6 {
+            let g = r[c].v1.0.map_or(0.0, |g| g[i]);
+            let fd = (fp[c] - fm[c]) / (2.0 * h);
+            assert!(
+                (g - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                "df{c}/dz{i}: {g} vs {fd}"
+            );
+            let hd = r[c].v2.0.map_or(0.0, |m| m[(i, i)]);
+            let fd2 = (fp[c] - 2.0 * f0[c] + fm[c]) / (h * h);
+            assert!(
+                (hd - fd2).abs() < 1e-3 * (1.0 + fd2.abs()),
+                "d2f{c}/dz{i}2: {hd} vs {fd2}"
+            );
+        }
+    }
+}
