@@ -394,5 +394,71 @@ fn racing_shaped(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, obstacle, racing_shaped);
+/// What a dense path for tiny problems would replace: one numeric LU and
+/// solve of a dense `n x n` matrix, by faer's sparse LU (symbolic analysis
+/// done once, as in the solver) and by nalgebra's dense LU.
+fn tiny_linear_algebra(c: &mut Criterion) {
+    use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+    use faer::sparse::linalg::lu::{NumericLu, factorize_symbolic_lu};
+    use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
+    use faer::{Conj, MatMut, Par};
+
+    let mut group = c.benchmark_group("tiny_linear_algebra");
+    for n in [4usize, 8, 16, 32] {
+        let value = |r: usize, c: usize| {
+            if r == c {
+                n as f64 + 1.0
+            } else {
+                ((r * 7 + c * 3) % 5) as f64 * 0.1 - 0.2
+            }
+        };
+        let col_ptrs: Vec<usize> = (0..=n).map(|j| j * n).collect();
+        let rows: Vec<usize> = (0..n * n).map(|k| k % n).collect();
+        let values: Vec<f64> = (0..n * n).map(|k| value(k % n, k / n)).collect();
+        let structure = SymbolicSparseColMat::new_checked(n, n, col_ptrs, None, rows);
+        let symbolic = factorize_symbolic_lu(structure.as_ref(), Default::default()).unwrap();
+        let mut numeric = NumericLu::new();
+        let mut memory = MemBuffer::new(StackReq::any_of(&[
+            symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()),
+            symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
+        ]));
+        let mut rhs = vec![1.0; n];
+        group.bench_function(BenchmarkId::new("faer_sparse_lu", n), |b| {
+            b.iter(|| {
+                let a = SparseColMatRef::new(structure.as_ref(), &values);
+                let lu = symbolic
+                    .factorize_numeric_lu(
+                        &mut numeric,
+                        a,
+                        Par::Seq,
+                        MemStack::new(&mut memory),
+                        Default::default(),
+                    )
+                    .unwrap();
+                rhs.fill(1.0);
+                lu.solve_in_place_with_conj(
+                    Conj::No,
+                    MatMut::from_column_major_slice_mut(&mut rhs, n, 1),
+                    Par::Seq,
+                    MemStack::new(&mut memory),
+                );
+                black_box(rhs[0])
+            })
+        });
+        let dense = nalgebra::DMatrix::from_fn(n, n, value);
+        let mut x = nalgebra::DVector::from_element(n, 1.0);
+        // nalgebra's LU consumes its matrix: the copy stands for assembling H.
+        group.bench_function(BenchmarkId::new("nalgebra_dense_lu", n), |b| {
+            b.iter(|| {
+                let lu = dense.clone().lu();
+                x.fill(1.0);
+                lu.solve_mut(&mut x);
+                black_box(x[0])
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, obstacle, racing_shaped, tiny_linear_algebra);
 criterion_main!(benches);

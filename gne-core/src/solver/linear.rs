@@ -2,25 +2,49 @@
 //! form and its sparse LU: symbolic analysis once per pattern, numeric
 //! factorization per iteration in preallocated memory.
 
-use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::sparse::linalg::lu::{LuSymbolicParams, NumericLu, SymbolicLu, factorize_symbolic_lu};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::perm::PermRef;
+use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::linalg::lu::simplicial::{
+    SimplicialLu, factorize_simplicial_numeric_lu, factorize_simplicial_numeric_lu_scratch,
+};
+use faer::sparse::linalg::lu::{LuSymbolicParams, factorize_symbolic_lu};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
-use faer::{Conj, MatMut, Par};
 
 use super::SolverError;
+use super::refactor::StaticLu;
 use crate::mcp::JacobianPattern;
 
 /// Why a Newton system gave no usable solution.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum LinearFailure {
-    /// The LU found no pivot (structurally singular after pivoting).
+    /// The LU found no nonzero pivot (the matrix is singular).
     Singular,
-    /// The solution has NaN or infinite entries (faer returns `Ok` with
-    /// non-finite values for a numerically singular matrix).
+    /// The solution has NaN or infinite entries (e.g. a numerically
+    /// singular matrix).
     NonFinite,
 }
 
+/// How a successful solve factorized the matrix.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Factorization {
+    /// Reused the previous pivot sequence ([`StaticLu::refactor`]).
+    Refactored,
+    /// A new pivoting factorization by faer.
+    Pivoted,
+}
+
+/// Largest acceptable relative backward error `|H x - b| / (|H| |x| + |b|)`
+/// of a solve with a reused pivot sequence; larger means the old pivots
+/// have become unstable, and the matrix is factorized again with pivoting.
+const REFACTOR_BACKWARD_ERROR: f64 = 1e-10;
+
 /// The pattern of `H` (that of `J` plus the diagonal), its values and its LU.
+///
+/// The fill-reducing column order (COLAMD) is computed once, here. Each
+/// numeric factorization first tries the previous pivot sequence
+/// ([`StaticLu`]); when a pivot is too small or the solve is inaccurate, faer's
+/// simplicial LU with partial pivoting chooses a new row order.
 pub(crate) struct NewtonMatrix {
     n: usize,
     structure: SymbolicSparseColMat<usize>,
@@ -31,8 +55,21 @@ pub(crate) struct NewtonMatrix {
     diagonal: Vec<usize>,
     /// Row of each Jacobian entry (copied, so that assembly needs no pattern).
     jac_rows: Vec<usize>,
-    lu: Option<(SymbolicLu<usize>, NumericLu<usize, f64>)>,
+    /// Infinity norm of each row of the assembled matrix.
+    row_norms: Vec<f64>,
+    col_perm_fwd: Vec<usize>,
+    col_perm_inv: Vec<usize>,
+    row_perm_fwd: Vec<usize>,
+    row_perm_inv: Vec<usize>,
+    pivoting: SimplicialLu<usize, f64>,
     memory: MemBuffer,
+    refactor: StaticLu,
+    /// Relative pivot tolerance of a refactorization: small, because the
+    /// backward-error check catches inaccurate solves; mostly it rejects
+    /// pivots that vanished after an active-set change.
+    pivot_tolerance: f64,
+    rhs_copy: Vec<f64>,
+    scratch: Vec<f64>,
 }
 
 impl std::fmt::Debug for NewtonMatrix {
@@ -40,6 +77,8 @@ impl std::fmt::Debug for NewtonMatrix {
         f.debug_struct("NewtonMatrix")
             .field("n", &self.n)
             .field("nnz", &self.values.len())
+            .field("factor_nnz", &self.refactor.factor_nnz())
+            .field("multiply_adds", &self.refactor.multiply_adds())
             .finish_non_exhaustive()
     }
 }
@@ -79,23 +118,25 @@ impl NewtonMatrix {
         }
         let nnz = rows.len();
         let structure = SymbolicSparseColMat::new_checked(n, n, col_ptrs, None, rows);
-        let symbolic_error = |e: faer::sparse::FaerError| SolverError::SymbolicAnalysis {
-            message: format!("{e:?}"),
-        };
-        let (lu, memory) = if n == 0 {
-            (None, MemBuffer::new(StackReq::EMPTY))
+        let (col_perm_fwd, col_perm_inv) = if n == 0 {
+            (Vec::new(), Vec::new())
         } else {
-            let symbolic = factorize_symbolic_lu(structure.as_ref(), LuSymbolicParams::default())
-                .map_err(symbolic_error)?;
-            let req = StackReq::any_of(&[
-                symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()),
-                symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
-            ]);
-            let memory = MemBuffer::try_new(req).map_err(|_| SolverError::SymbolicAnalysis {
-                message: "out of memory for the LU workspace".into(),
+            let params = LuSymbolicParams {
+                supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SIMPLICIAL,
+                ..Default::default()
+            };
+            let symbolic = factorize_symbolic_lu(structure.as_ref(), params).map_err(|e| {
+                SolverError::SymbolicAnalysis {
+                    message: format!("{e:?}"),
+                }
             })?;
-            (Some((symbolic, NumericLu::new())), memory)
+            let (fwd, inv) = symbolic.col_perm().arrays();
+            (fwd.to_vec(), inv.to_vec())
         };
+        let req = factorize_simplicial_numeric_lu_scratch::<usize, f64>(n, n);
+        let memory = MemBuffer::try_new(req).map_err(|_| SolverError::SymbolicAnalysis {
+            message: "out of memory for the LU workspace".into(),
+        })?;
         Ok(Self {
             n,
             structure,
@@ -103,8 +144,17 @@ impl NewtonMatrix {
             jac_to_h,
             diagonal,
             jac_rows: jr.to_vec(),
-            lu,
+            row_norms: vec![0.0; n],
+            col_perm_fwd,
+            col_perm_inv,
+            row_perm_fwd: vec![0; n],
+            row_perm_inv: vec![0; n],
+            pivoting: SimplicialLu::new(),
             memory,
+            refactor: StaticLu::with_dim(n),
+            pivot_tolerance: 1e-6,
+            rhs_copy: vec![0.0; n],
+            scratch: vec![0.0; n],
         })
     }
 
@@ -122,25 +172,100 @@ impl NewtonMatrix {
         for (i, &pos) in self.diagonal.iter().enumerate() {
             self.values[pos] += alpha[i] + mu;
         }
+        self.row_norms.fill(0.0);
+        for (&row, &v) in self.structure.row_idx().iter().zip(&self.values) {
+            self.row_norms[row] += v.abs();
+        }
     }
 
     /// Factorizes the assembled matrix and overwrites `rhs` with the
     /// solution of `(H + mu I) x = rhs`.
-    pub(crate) fn factor_and_solve(&mut self, rhs: &mut [f64]) -> Result<(), LinearFailure> {
-        let Some((symbolic, numeric)) = self.lu.as_mut() else {
-            return Ok(());
-        };
-        let matrix = SparseColMatRef::new(self.structure.as_ref(), &self.values);
-        let stack = MemStack::new(&mut self.memory);
-        let lu = symbolic
-            .factorize_numeric_lu(numeric, matrix, Par::Seq, stack, Default::default())
-            .map_err(|_| LinearFailure::Singular)?;
-        let rhs_mat = MatMut::from_column_major_slice_mut(rhs, self.n, 1);
-        lu.solve_in_place_with_conj(Conj::No, rhs_mat, Par::Seq, MemStack::new(&mut self.memory));
+    pub(crate) fn factor_and_solve(
+        &mut self,
+        rhs: &mut [f64],
+    ) -> Result<Factorization, LinearFailure> {
+        if self.n == 0 {
+            return Ok(Factorization::Refactored);
+        }
+        self.rhs_copy.copy_from_slice(rhs);
+        if self.refactor.is_loaded()
+            && self
+                .refactor
+                .refactor(
+                    self.structure.col_ptr(),
+                    self.structure.row_idx(),
+                    &self.values,
+                    self.pivot_tolerance,
+                )
+                .is_ok()
+        {
+            self.refactor.solve(rhs, &mut self.scratch);
+            if self.backward_error(rhs) <= REFACTOR_BACKWARD_ERROR {
+                return Ok(Factorization::Refactored);
+            }
+            rhs.copy_from_slice(&self.rhs_copy);
+        }
+        self.pivot()?;
+        self.refactor.solve(rhs, &mut self.scratch);
         if rhs.iter().all(|x| x.is_finite()) {
-            Ok(())
+            Ok(Factorization::Pivoted)
         } else {
             Err(LinearFailure::NonFinite)
         }
+    }
+
+    /// A pivoting factorization by faer, whose pivot order and factor
+    /// patterns the refactorization then reuses.
+    fn pivot(&mut self) -> Result<(), LinearFailure> {
+        let matrix = SparseColMatRef::new(self.structure.as_ref(), &self.values);
+        let col_perm = PermRef::new_checked(&self.col_perm_fwd, &self.col_perm_inv, self.n);
+        factorize_simplicial_numeric_lu(
+            &mut self.row_perm_fwd,
+            &mut self.row_perm_inv,
+            &mut self.pivoting,
+            matrix,
+            col_perm,
+            MemStack::new(&mut self.memory),
+        )
+        .map_err(|_| LinearFailure::Singular)?;
+        let l = self.pivoting.l_factor_unsorted();
+        let u = self.pivoting.u_factor_unsorted();
+        self.refactor.load_structure(
+            &self.row_perm_inv,
+            &self.col_perm_fwd,
+            (l.symbolic().col_ptr(), l.symbolic().row_idx()),
+            (u.symbolic().col_ptr(), u.symbolic().row_idx()),
+        );
+        // Same pivots as faer's: only an exactly zero (or non-finite) pivot fails.
+        self.refactor
+            .refactor(
+                self.structure.col_ptr(),
+                self.structure.row_idx(),
+                &self.values,
+                0.0,
+            )
+            .map_err(|_| LinearFailure::Singular)
+    }
+
+    /// `|H x - b|_inf / (|H|_inf |x|_inf + |b|_inf)` with `b` in `rhs_copy`.
+    fn backward_error(&mut self, x: &[f64]) -> f64 {
+        let r = &mut self.scratch;
+        r.copy_from_slice(&self.rhs_copy);
+        let (cp, ri) = (self.structure.col_ptr(), self.structure.row_idx());
+        for j in 0..self.n {
+            let xj = x[j];
+            for k in cp[j]..cp[j + 1] {
+                r[ri[k]] -= self.values[k] * xj;
+            }
+        }
+        let residual = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let h_norm = self.row_norms.iter().fold(0.0f64, |m, &v| m.max(v));
+        let x_norm = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let b_norm = self.rhs_copy.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let scale = h_norm * x_norm + b_norm;
+        if residual.is_nan() || scale.is_nan() {
+            return f64::INFINITY;
+        }
+        if scale == 0.0 { 0.0 } else { residual / scale }
     }
 }

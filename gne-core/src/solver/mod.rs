@@ -28,6 +28,7 @@ mod error;
 mod fischer;
 mod linear;
 mod newton;
+mod refactor;
 mod report;
 mod settings;
 

@@ -4,7 +4,7 @@
 use std::time::Instant;
 
 use super::fischer::{self, Bounds, DegenerateScratch, NcpFunction};
-use super::linear::NewtonMatrix;
+use super::linear::{Factorization, NewtonMatrix};
 use super::{IterationRecord, SolveReport, SolveStatus, SolverError, SolverSettings, StepKind};
 use crate::mcp::{JacobianPattern, Mcp, natural_residual, validate_bounds};
 
@@ -92,6 +92,7 @@ struct Counts {
     residuals: usize,
     jacobians: usize,
     factorizations: usize,
+    pivoted: usize,
 }
 
 /// The result of one line search.
@@ -223,11 +224,13 @@ impl Solver {
         let mut mu = 0.0f64;
         let mut last_step_full_newton = false;
         let status = loop {
-            if !merit.is_finite() || !jacobian_ok {
-                break SolveStatus::NonFiniteEvaluation;
-            }
+            // The natural residual decides, even if the merit overflowed or
+            // the Jacobian (no longer needed) is not finite.
             if residual <= settings.tolerance {
                 break SolveStatus::Solved;
+            }
+            if !merit.is_finite() || !jacobian_ok {
+                break SolveStatus::NonFiniteEvaluation;
             }
             if counts.iterations >= settings.max_iterations {
                 break SolveStatus::IterationLimit;
@@ -270,7 +273,11 @@ impl Solver {
                     *d = -p;
                 }
                 counts.factorizations += 1;
-                if self.matrix.factor_and_solve(&mut w.direction).is_ok() {
+                let solved = self.matrix.factor_and_solve(&mut w.direction);
+                if solved == Ok(Factorization::Pivoted) {
+                    counts.pivoted += 1;
+                }
+                if solved.is_ok() {
                     let slope = dot(&w.gradient, &w.direction);
                     let size = norm2(&w.direction);
                     let absolute =
@@ -392,6 +399,7 @@ impl Solver {
             residual_evaluations: counts.residuals,
             jacobian_evaluations: counts.jacobians,
             factorizations: counts.factorizations,
+            pivoted_factorizations: counts.pivoted,
             elapsed: start.elapsed(),
             log,
         })

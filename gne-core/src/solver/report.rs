@@ -91,8 +91,11 @@ pub struct SolveReport {
     pub residual_evaluations: usize,
     /// Evaluations of the Jacobian.
     pub jacobian_evaluations: usize,
-    /// Numeric LU factorizations.
+    /// Numeric LU factorizations of the Newton matrix.
     pub factorizations: usize,
+    /// How many of those chose a new pivot sequence (the others reused the
+    /// previous one and only recomputed the numbers).
+    pub pivoted_factorizations: usize,
     /// Wall-clock time of the solve; serialised as seconds (a float).
     #[serde(serialize_with = "serialize_seconds")]
     pub elapsed: Duration,

@@ -1,0 +1,231 @@
+//! Sparse LU refactorization with a fixed pivot sequence.
+//!
+//! The Newton matrices of one solve share a pattern and usually have
+//! similar values, so the row and column order chosen by one pivoting
+//! factorization (faer's) is usually good for the next ones too. This module
+//! keeps that order and the resulting structure of `L` and `U`, and
+//! recomputes only the numbers: a left-looking LU over a fixed pattern, with
+//! no graph search and no allocation. A pivot that became too small relative
+//! to its column rejects the refactorization, and the caller pivots again.
+
+/// `P A Q = L U` with fixed `P`, `Q` and fixed patterns of `L` and `U`.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct StaticLu {
+    n: usize,
+    /// Pivot position of each original row (`P`).
+    row_position: Vec<usize>,
+    /// Original column eliminated at each step (`Q`).
+    step_column: Vec<usize>,
+    /// Strictly lower part of `L` (unit diagonal), by step, rows as pivot positions.
+    l_ptr: Vec<usize>,
+    l_row: Vec<usize>,
+    l_val: Vec<f64>,
+    /// Strictly upper part of `U`, by step, rows as pivot positions in
+    /// increasing order (a valid elimination order for a left-looking LU).
+    u_ptr: Vec<usize>,
+    u_row: Vec<usize>,
+    u_val: Vec<f64>,
+    u_diag: Vec<f64>,
+    /// Dense scratch in pivot order; all zero between calls.
+    work: Vec<f64>,
+    /// Whether a structure is loaded.
+    loaded: bool,
+}
+
+/// The fixed pivot sequence no longer gives acceptable pivots.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct PivotRejected;
+
+impl StaticLu {
+    pub(crate) fn with_dim(n: usize) -> Self {
+        Self {
+            n,
+            work: vec![0.0; n],
+            ..Default::default()
+        }
+    }
+
+    pub(crate) fn is_loaded(&self) -> bool {
+        self.loaded
+    }
+
+    /// Takes the pivot order and the patterns of `L` and `U` from a
+    /// pivoting factorization. `l` and `u` are CSC `(col_ptr, row_idx)` with
+    /// rows given as pivot positions (faer's simplicial factors: unit
+    /// diagonal first in each column of `L`, diagonal last in `U`).
+    pub(crate) fn load_structure(
+        &mut self,
+        row_position: &[usize],
+        step_column: &[usize],
+        l: (&[usize], &[usize]),
+        u: (&[usize], &[usize]),
+    ) {
+        let n = self.n;
+        self.row_position.clear();
+        self.row_position.extend_from_slice(row_position);
+        self.step_column.clear();
+        self.step_column.extend_from_slice(step_column);
+        self.l_ptr.clear();
+        self.l_row.clear();
+        self.u_ptr.clear();
+        self.u_row.clear();
+        self.l_ptr.push(0);
+        self.u_ptr.push(0);
+        for j in 0..n {
+            self.l_row
+                .extend(l.1[l.0[j]..l.0[j + 1]].iter().copied().filter(|&i| i > j));
+            self.l_ptr.push(self.l_row.len());
+            let start = self.u_row.len();
+            self.u_row
+                .extend(u.1[u.0[j]..u.0[j + 1]].iter().copied().filter(|&i| i < j));
+            self.u_row[start..].sort_unstable();
+            self.u_ptr.push(self.u_row.len());
+        }
+        self.l_val.clear();
+        self.l_val.resize(self.l_row.len(), 0.0);
+        self.u_val.clear();
+        self.u_val.resize(self.u_row.len(), 0.0);
+        self.u_diag.clear();
+        self.u_diag.resize(n, 0.0);
+        self.loaded = true;
+    }
+
+    /// Recomputes the factors of the CSC matrix `(col_ptr, row_idx, values)`.
+    /// A pivot is rejected if it is zero, non-finite, or smaller than
+    /// `tolerance` times the largest entry below it.
+    pub(crate) fn refactor(
+        &mut self,
+        col_ptr: &[usize],
+        row_idx: &[usize],
+        values: &[f64],
+        tolerance: f64,
+    ) -> Result<(), PivotRejected> {
+        debug_assert!(self.loaded);
+        let work = &mut self.work;
+        for j in 0..self.n {
+            let c = self.step_column[j];
+            for k in col_ptr[c]..col_ptr[c + 1] {
+                work[self.row_position[row_idx[k]]] = values[k];
+            }
+            let (u_start, u_end) = (self.u_ptr[j], self.u_ptr[j + 1]);
+            for (&k, u) in self.u_row[u_start..u_end]
+                .iter()
+                .zip(&mut self.u_val[u_start..u_end])
+            {
+                let ukj = work[k];
+                work[k] = 0.0;
+                *u = ukj;
+                if ukj != 0.0 {
+                    let (l_start, l_end) = (self.l_ptr[k], self.l_ptr[k + 1]);
+                    for (&i, &l) in self.l_row[l_start..l_end]
+                        .iter()
+                        .zip(&self.l_val[l_start..l_end])
+                    {
+                        work[i] -= l * ukj;
+                    }
+                }
+            }
+            let pivot = work[j];
+            work[j] = 0.0;
+            let lower = &self.l_row[self.l_ptr[j]..self.l_ptr[j + 1]];
+            let largest = lower.iter().fold(0.0f64, |m, &i| m.max(work[i].abs()));
+            if pivot == 0.0 || !pivot.is_finite() || pivot.abs() < tolerance * largest {
+                for &i in lower {
+                    work[i] = 0.0;
+                }
+                return Err(PivotRejected);
+            }
+            self.u_diag[j] = pivot;
+            let inverse = 1.0 / pivot;
+            for (q, &i) in (self.l_ptr[j]..).zip(lower) {
+                self.l_val[q] = work[i] * inverse;
+                work[i] = 0.0;
+            }
+        }
+        Ok(())
+    }
+
+    /// Overwrites `rhs` with the solution of `A x = rhs`; `scratch` has length `n`.
+    pub(crate) fn solve(&self, rhs: &mut [f64], scratch: &mut [f64]) {
+        let y = scratch;
+        for (i, &b) in rhs.iter().enumerate() {
+            y[self.row_position[i]] = b;
+        }
+        for j in 0..self.n {
+            let yj = y[j];
+            if yj != 0.0 {
+                let range = self.l_ptr[j]..self.l_ptr[j + 1];
+                for (&i, &l) in self.l_row[range.clone()].iter().zip(&self.l_val[range]) {
+                    y[i] -= l * yj;
+                }
+            }
+        }
+        for j in (0..self.n).rev() {
+            let yj = y[j] / self.u_diag[j];
+            y[j] = yj;
+            if yj != 0.0 {
+                let range = self.u_ptr[j]..self.u_ptr[j + 1];
+                for (&k, &u) in self.u_row[range.clone()].iter().zip(&self.u_val[range]) {
+                    y[k] -= u * yj;
+                }
+            }
+        }
+        for (j, &c) in self.step_column.iter().enumerate() {
+            rhs[c] = y[j];
+        }
+    }
+
+    /// Multiply-adds of one refactorization (for diagnostics).
+    pub(crate) fn multiply_adds(&self) -> usize {
+        (0..self.n)
+            .map(|j| {
+                self.u_row[self.u_ptr[j]..self.u_ptr[j + 1]]
+                    .iter()
+                    .map(|&k| self.l_ptr[k + 1] - self.l_ptr[k])
+                    .sum::<usize>()
+                    + (self.l_ptr[j + 1] - self.l_ptr[j])
+            })
+            .sum()
+    }
+
+    /// Nonzeros of `L` and `U` (including the diagonal of `U`).
+    pub(crate) fn factor_nnz(&self) -> usize {
+        self.l_row.len() + self.u_row.len() + self.n
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 3 x 3 example with P = identity, Q = identity and dense factors.
+    #[test]
+    fn refactor_and_solve_reproduce_a_dense_lu() {
+        // A = [[4, 1, 0], [2, 5, 1], [0, 3, 6]] in CSC.
+        let col_ptr = [0, 2, 5, 7];
+        let row_idx = [0, 1, 0, 1, 2, 1, 2];
+        let values = [4.0, 2.0, 1.0, 5.0, 3.0, 1.0, 6.0];
+        let mut lu = StaticLu::with_dim(3);
+        // Structure of L (with unit diagonal) and U (diagonal last).
+        let l = ([0usize, 2, 4, 5], [0usize, 1, 1, 2, 2]);
+        let u = ([0usize, 1, 3, 5], [0usize, 0, 1, 1, 2]);
+        lu.load_structure(&[0, 1, 2], &[0, 1, 2], (&l.0, &l.1), (&u.0, &u.1));
+        lu.refactor(&col_ptr, &row_idx, &values, 0.0).unwrap();
+        let mut x = [1.0, 2.0, 3.0];
+        let mut scratch = [0.0; 3];
+        lu.solve(&mut x, &mut scratch);
+        // Check A x = b.
+        let a = [[4.0, 1.0, 0.0], [2.0, 5.0, 1.0], [0.0, 3.0, 6.0]];
+        for (i, row) in a.iter().enumerate() {
+            let ax: f64 = row.iter().zip(&x).map(|(a, x)| a * x).sum();
+            assert!((ax - [1.0, 2.0, 3.0][i]).abs() < 1e-14);
+        }
+        // A tiny pivot relative to the column is rejected.
+        let bad = [1e-9, 2.0, 1.0, 5.0, 3.0, 1.0, 6.0];
+        assert_eq!(
+            lu.refactor(&col_ptr, &row_idx, &bad, 1e-3),
+            Err(PivotRejected)
+        );
+        assert!(lu.work.iter().all(|&w| w == 0.0), "scratch is left clean");
+    }
+}

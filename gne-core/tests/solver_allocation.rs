@@ -1,0 +1,95 @@
+//! The solver allocates per solve (the report), never per iteration: the
+//! number of allocations of a solve does not depend on how many iterations
+//! it takes. Counted with a global counting allocator.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use gne_core::mcp::{ClosureMcp, JacobianPattern};
+use gne_core::solver::{Solver, SolverSettings};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn allocations_per_solve_do_not_grow_with_iterations() {
+    // Tridiagonal NCP F(z) = A z + z^3 - 1 on z >= 0 (bounded above on every
+    // third variable), n = 200, with a sparse pattern.
+    let n = 200;
+    let mut entries = Vec::new();
+    for i in 0..n {
+        entries.push((i, i));
+        if i > 0 {
+            entries.push((i, i - 1));
+            entries.push((i - 1, i));
+        }
+    }
+    let pattern = JacobianPattern::from_entries(n, &entries).unwrap();
+    let p = pattern.clone();
+    let upper: Vec<f64> = (0..n)
+        .map(|i| if i % 3 == 0 { 0.4 } else { f64::INFINITY })
+        .collect();
+    let mut problem = ClosureMcp::new(
+        vec![0.0; n],
+        upper,
+        pattern.clone(),
+        move |z: &[f64], f: &mut [f64]| {
+            for i in 0..n {
+                let left = if i > 0 { z[i - 1] } else { 0.0 };
+                let right = if i + 1 < n { z[i + 1] } else { 0.0 };
+                f[i] = 3.0 * z[i] - left - right + z[i].powi(3) - 1.0 + 0.5 * (i % 7) as f64 - 1.5;
+            }
+        },
+        move |z: &[f64], jac: &mut [f64]| {
+            for (k, (r, c)) in p.entries().enumerate() {
+                jac[k] = if r == c {
+                    3.0 + 3.0 * z[r] * z[r]
+                } else {
+                    -1.0
+                };
+            }
+        },
+    )
+    .unwrap();
+    let mut solver = Solver::new(&pattern, SolverSettings::default()).unwrap();
+    let far = vec![5.0; n];
+    let report = solver.solve(&mut problem, &far).unwrap();
+    assert!(
+        report.is_solved() && report.iterations >= 4,
+        "{:?}",
+        report.iterations
+    );
+
+    let count = |solver: &mut Solver, problem: &mut _, z0: &[f64], max_iterations: usize| {
+        solver.settings_mut().max_iterations = max_iterations;
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let report = solver.solve(problem, z0).unwrap();
+        let used = ALLOCATIONS.load(Ordering::Relaxed) - before;
+        (used, report.iterations)
+    };
+    let (one, it_one) = count(&mut solver, &mut problem, &far, 1);
+    let (all, it_all) = count(&mut solver, &mut problem, &far, 100);
+    assert_eq!((it_one, it_all), (1, report.iterations));
+    assert_eq!(
+        one, all,
+        "allocations: {one} for 1 iteration, {all} for {it_all}"
+    );
+}

@@ -1,0 +1,126 @@
+//! The solver keeps the pivot sequence of its last LU factorization and
+//! reuses it while it stays accurate. These tests reuse one solver across
+//! problems that need different pivots and check every answer against
+//! nalgebra's dense solve.
+
+use gne_core::mcp::{ClosureMcp, JacobianPattern};
+use gne_core::solver::{Solver, SolverSettings};
+use nalgebra::{DMatrix, DVector};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Free linear problem `F(z) = A z - b` on the dense pattern.
+fn linear(
+    a: DMatrix<f64>,
+    b: DVector<f64>,
+) -> ClosureMcp<impl FnMut(&[f64], &mut [f64]), impl FnMut(&[f64], &mut [f64])> {
+    let n = b.len();
+    let a2 = a.clone();
+    ClosureMcp::new(
+        vec![f64::NEG_INFINITY; n],
+        vec![f64::INFINITY; n],
+        JacobianPattern::dense(n),
+        move |z: &[f64], f: &mut [f64]| {
+            for i in 0..n {
+                f[i] = (0..n).map(|j| a[(i, j)] * z[j]).sum::<f64>() - b[i];
+            }
+        },
+        move |_z: &[f64], jac: &mut [f64]| jac.copy_from_slice(a2.as_slice()),
+    )
+    .unwrap()
+}
+
+#[test]
+fn permuted_matrices_force_new_pivots_and_are_solved_exactly() {
+    // A_k = P_k D: each permutation puts the nonzeros elsewhere, so the
+    // previous pivot positions hold exact zeros and must be rejected.
+    let n = 4;
+    let perms = [
+        [0, 1, 2, 3],
+        [1, 0, 3, 2],
+        [3, 2, 1, 0],
+        [2, 3, 0, 1],
+        [0, 1, 2, 3],
+    ];
+    let mut solver = Solver::new(&JacobianPattern::dense(n), SolverSettings::default()).unwrap();
+    let mut pivots = Vec::new();
+    for (k, perm) in perms.iter().enumerate() {
+        let mut a = DMatrix::zeros(n, n);
+        for (row, &col) in perm.iter().enumerate() {
+            a[(row, col)] = 1.0 + row as f64 + k as f64;
+        }
+        let b = DVector::from_fn(n, |i, _| i as f64 - 1.5);
+        let exact = a.clone().lu().solve(&b).unwrap();
+        let mut problem = linear(a, b);
+        let report = solver.solve(&mut problem, &[0.0; 4]).unwrap();
+        assert!(report.is_solved(), "{k}: {:?}", report.status);
+        for i in 0..n {
+            assert!(
+                (report.z[i] - exact[i]).abs() < 1e-12,
+                "{k}: {:?} vs {exact}",
+                report.z
+            );
+        }
+        pivots.push(report.pivoted_factorizations);
+    }
+    assert!(
+        pivots[1..4].iter().all(|&p| p >= 1),
+        "each new permutation needs new pivots: {pivots:?}"
+    );
+}
+
+#[test]
+fn pivots_are_reused_for_similar_matrices() {
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let n = 12;
+    let base = DMatrix::from_fn(n, n, |i, j| {
+        if i == j {
+            6.0
+        } else {
+            rng.random_range(-1.0..1.0)
+        }
+    });
+    let mut solver = Solver::new(&JacobianPattern::dense(n), SolverSettings::default()).unwrap();
+    let mut total_pivots = 0;
+    for k in 0..20 {
+        let a = base.map(|v| v * (1.0 + 0.01 * rng.random_range(-1.0..1.0)));
+        let b = DVector::from_fn(n, |_, _| rng.random_range(-1.0..1.0));
+        let exact = a.clone().lu().solve(&b).unwrap();
+        let mut problem = linear(a, b);
+        let report = solver.solve(&mut problem, &vec![0.0; n]).unwrap();
+        assert!(report.is_solved());
+        assert!(
+            (DVector::from_column_slice(&report.z) - &exact).amax() < 1e-12,
+            "{k}"
+        );
+        total_pivots += report.pivoted_factorizations;
+    }
+    assert_eq!(
+        total_pivots, 1,
+        "only the first factorization needs pivoting"
+    );
+}
+
+#[test]
+fn ill_conditioned_matrices_stay_accurate() {
+    // Hilbert-like matrices (condition numbers up to ~1e10 here): the
+    // refactorization may only be used if its backward error is tiny.
+    let mut solver = Solver::new(&JacobianPattern::dense(7), SolverSettings::default()).unwrap();
+    for shift in [0.0, 1e-3, 0.5, 0.0] {
+        let a = DMatrix::from_fn(7, 7, |i, j| {
+            1.0 / (i + j + 1) as f64 + if i == j { shift } else { 0.0 }
+        });
+        let x_true = DVector::from_fn(7, |i, _| (i as f64).sin());
+        let b = &a * &x_true;
+        let mut problem = linear(a.clone(), b.clone());
+        let settings = SolverSettings {
+            tolerance: 1e-12,
+            ..Default::default()
+        };
+        *solver.settings_mut() = settings;
+        let report = solver.solve(&mut problem, &[0.0; 7]).unwrap();
+        assert!(report.is_solved(), "{shift}: {:?}", report.status);
+        let residual = (&a * DVector::from_column_slice(&report.z) - &b).amax();
+        assert!(residual <= 1e-12, "{shift}: residual {residual}");
+    }
+}
