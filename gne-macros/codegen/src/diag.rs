@@ -31,6 +31,21 @@ impl Errors {
         self.list.len()
     }
 
+    /// Drops errors recorded after the first `start` whose message repeats
+    /// an earlier one among them.
+    pub fn dedup_since(&mut self, start: usize) {
+        let mut seen: Vec<String> = Vec::new();
+        let mut kept = Vec::new();
+        for e in self.list.drain(start..) {
+            let m = e.to_string();
+            if !seen.contains(&m) {
+                seen.push(m);
+                kept.push(e);
+            }
+        }
+        self.list.extend(kept);
+    }
+
     /// `Ok` when nothing was recorded, else all errors combined.
     pub fn finish(self) -> syn::Result<()> {
         let mut iter = self.list.into_iter();

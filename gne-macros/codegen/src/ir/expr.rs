@@ -110,8 +110,7 @@ impl Out {
         if self.is_atomic() {
             return self;
         }
-        let inner = &self.expr;
-        let expr = syn::parse_quote!((#inner));
+        let expr = paren(self.expr.clone());
         Out { expr, ..self }
     }
 
@@ -123,6 +122,17 @@ impl Out {
 
 fn verbatim(tokens: TokenStream) -> Expr {
     Expr::Verbatim(tokens)
+}
+
+/// `(e)` with the parentheses at `e`'s span (so that errors inside point at
+/// the user's tokens, not at the macro call).
+pub fn paren(e: Expr) -> Expr {
+    let span = e.span();
+    Expr::Paren(syn::ExprParen {
+        attrs: Vec::new(),
+        paren_token: syn::token::Paren(span),
+        expr: Box::new(e),
+    })
 }
 
 /// Turns an unsuffixed integer literal into a float literal (`2` -> `2.0`).
@@ -140,13 +150,14 @@ pub fn floatify(out: Out) -> Out {
                 Some(syn::parse_quote!(#f))
             }
             Expr::Unary(u) => {
-                let inner = convert(&u.expr)?;
-                let op = &u.op;
-                Some(syn::parse_quote!(#op #inner))
+                let mut u = u.clone();
+                *u.expr = convert(&u.expr)?;
+                Some(Expr::Unary(u))
             }
             Expr::Paren(p) => {
-                let inner = convert(&p.expr)?;
-                Some(syn::parse_quote!((#inner)))
+                let mut p = p.clone();
+                *p.expr = convert(&p.expr)?;
+                Some(Expr::Paren(p))
             }
             _ => None,
         }
@@ -179,8 +190,13 @@ pub fn lift(out: Out) -> Out {
 /// Combines two scalar operands with the dual/f64 rule of the module docs.
 pub fn arith(l: Out, op: BinOp, r: Out) -> Out {
     let binary = |l: Out, op: BinOp, r: Out, class: Class| {
-        let (le, re) = (&l.expr, &r.expr);
-        Out::new(syn::parse_quote!(#le #op #re), class, Shape::Scalar)
+        let expr = Expr::Binary(syn::ExprBinary {
+            attrs: Vec::new(),
+            left: Box::new(l.expr),
+            op,
+            right: Box::new(r.expr),
+        });
+        Out::new(expr, class, Shape::Scalar)
     };
     match (l.class, r.class) {
         (Class::Dual, Class::Dual) => binary(l, op, r, Class::Dual),
@@ -254,9 +270,10 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
             Expr::Path(_) => Out::new(e.clone(), Class::Other, Shape::Unknown),
             Expr::Paren(p) => {
                 let inner = self.value(&p.expr);
-                let ie = &inner.expr;
+                let mut p = p.clone();
+                *p.expr = inner.expr.clone();
                 Out {
-                    expr: syn::parse_quote!((#ie)),
+                    expr: Expr::Paren(p),
                     ..inner
                 }
             }
@@ -272,9 +289,9 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                     self.errors.at(&u.expr, vector_arithmetic(&u.expr, n));
                     return Out::poisoned(e);
                 }
-                let op = &u.op;
-                let ie = &inner.expr;
-                let expr = syn::parse_quote!(#op #ie);
+                let mut un = u.clone();
+                *un.expr = inner.expr.clone();
+                let expr = Expr::Unary(un);
                 let class = match u.op {
                     UnOp::Neg(_) | UnOp::Deref(_) => inner.class,
                     _ => Class::Other,
@@ -294,9 +311,11 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                     return Out::poisoned(e);
                 }
                 let dual = args.iter().any(|a| a.class == Class::Dual);
-                let f = &c.func;
-                let args = args.iter().map(|a| &a.expr);
-                let expr = syn::parse_quote!(#f(#(#args),*));
+                let mut call = c.clone();
+                for (slot, a) in call.args.iter_mut().zip(&args) {
+                    *slot = a.expr.clone();
+                }
+                let expr = Expr::Call(call);
                 Out::new(
                     expr,
                     if dual { Class::Dual } else { Class::Other },
@@ -320,10 +339,12 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                     (false, Class::Float) => Class::Float,
                     _ => Class::Other,
                 };
-                let re = recv.operand().expr;
-                let (name, tf) = (&m.method, &m.turbofish);
-                let args = args.iter().map(|a| &a.expr);
-                let expr = syn::parse_quote!(#re.#name #tf (#(#args),*));
+                let mut call = m.clone();
+                *call.receiver = recv.operand().expr;
+                for (slot, a) in call.args.iter_mut().zip(&args) {
+                    *slot = a.expr.clone();
+                }
+                let expr = Expr::MethodCall(call);
                 Out::new(expr, class, shape)
             }
             Expr::Index(ix) => {
@@ -335,8 +356,10 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                 if base.poisoned {
                     return base;
                 }
-                let (be, it) = (&base.expr, &index.tokens);
-                let expr = verbatim(quote!(#be[#it]));
+                let mut ix = ix.clone();
+                *ix.expr = base.expr.clone();
+                *ix.index = verbatim(index.tokens.clone());
+                let expr = Expr::Index(ix);
                 match (&base.kind, base.class) {
                     (_, Class::Dual) => Out::new(expr, Class::Dual, Shape::Unknown),
                     (Some(ValueKind::Array(elem, _)), _) => {
@@ -354,19 +377,21 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                 if base.poisoned {
                     return base;
                 }
-                let (be, m) = (&base.expr, &f.member);
                 let class = if base.class == Class::Dual {
                     Class::Dual
                 } else {
                     Class::Other
                 };
-                Out::new(verbatim(quote!(#be.#m)), class, Shape::Unknown)
+                let mut f = f.clone();
+                *f.base = base.expr;
+                Out::new(Expr::Field(f), class, Shape::Unknown)
             }
             Expr::Reference(r) => {
                 let inner = self.value(&r.expr);
-                let (m, ie) = (&r.mutability, &inner.expr);
+                let mut r = r.clone();
+                *r.expr = inner.expr.clone();
                 Out {
-                    expr: syn::parse_quote!(& #m #ie),
+                    expr: Expr::Reference(r),
                     bare: None,
                     ..inner
                 }
@@ -383,14 +408,14 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                     );
                     return Out::poisoned(e);
                 }
-                let ty = &c.ty;
-                let ie = &inner.operand().expr;
-                let class = match type_kind(ty) {
+                let class = match type_kind(&c.ty) {
                     ValueKind::Float => Class::Float,
                     ValueKind::Int => Class::Int,
                     _ => Class::Other,
                 };
-                Out::new(syn::parse_quote!(#ie as #ty), class, Shape::Scalar)
+                let mut c = c.clone();
+                *c.expr = inner.expr;
+                Out::new(Expr::Cast(c), class, Shape::Scalar)
             }
             Expr::Array(a) => {
                 let elems: Vec<Out> = a.elems.iter().map(|x| self.value(x)).collect();
@@ -405,17 +430,15 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                 }
                 let n = elems.len();
                 let dual = elems.iter().any(|x| x.class == Class::Dual);
-                let elems: Vec<Expr> = elems
-                    .into_iter()
-                    .map(|x| {
-                        if dual && x.class != Class::Dual {
-                            lift(x).expr
-                        } else {
-                            floatify(x).expr
-                        }
-                    })
-                    .collect();
-                let expr = syn::parse_quote!([#(#elems),*]);
+                let mut arr = a.clone();
+                for (slot, x) in arr.elems.iter_mut().zip(elems) {
+                    *slot = if dual && x.class != Class::Dual {
+                        lift(x).expr
+                    } else {
+                        floatify(x).expr
+                    };
+                }
+                let expr = Expr::Array(arr);
                 let class = if dual { Class::Dual } else { Class::Float };
                 Out {
                     kind: Some(ValueKind::Array(Box::new(ValueKind::Float), Some(n))),
@@ -434,8 +457,9 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                     }) => i.base10_parse::<usize>().ok(),
                     _ => None,
                 };
-                let (ie, len) = (&inner.expr, &r.len);
-                let expr = syn::parse_quote!([#ie; #len]);
+                let mut rep = r.clone();
+                *rep.expr = inner.expr.clone();
+                let expr = Expr::Repeat(rep);
                 let shape = n.map_or(Shape::Unknown, Shape::Vector);
                 Out::new(expr, inner.class, shape)
             }
@@ -516,13 +540,15 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                 );
                 return Out::poisoned(e);
             }
-            let (le, op, re) = (&l.expr, &b.op, &r.expr);
+            let mut bin = b.clone();
             let class = if l.class == Class::Dual || r.class == Class::Dual {
                 Class::Dual
             } else {
                 Class::Other
             };
-            return Out::new(syn::parse_quote!(#le #op #re), class, Shape::Unknown);
+            *bin.left = l.expr;
+            *bin.right = r.expr;
+            return Out::new(Expr::Binary(bin), class, Shape::Unknown);
         }
         for (side, out) in [(&b.left, &l), (&b.right, &r)] {
             if let Shape::Vector(n) = out.shape {

@@ -293,10 +293,13 @@ impl Scope<'_, '_> {
         let name = id.to_string();
         let owners = self.players_with_var(&name);
         match (self.own_group(), owners.is_empty()) {
-            (None, false) => format!(
-                "`{name}` needs a player in `shared`: write `{}.{name}`",
-                owners[0]
-            ),
+            (None, false) => {
+                let all: Vec<String> = owners.iter().map(|o| format!("`{o}.{name}`")).collect();
+                format!(
+                    "`{name}` needs a player in `shared`: write {}",
+                    all.join(" or ")
+                )
+            }
             (Some(g), false) => format!(
                 "player `{}` has no variable `{name}` (it is a variable of `{}`: write `{}.{name}`)",
                 g.name, owners[0], owners[0]

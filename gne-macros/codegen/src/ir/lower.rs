@@ -4,7 +4,8 @@
 use std::collections::HashMap;
 
 use proc_macro2::TokenStream;
-use quote::{ToTokens, quote};
+use quote::{ToTokens, quote, quote_spanned};
+use syn::spanned::Spanned;
 use syn::{BinOp, Expr, Ident};
 
 use super::expr::{Analyzer, Class, Out, Shape, arith, floatify, type_kind};
@@ -479,6 +480,7 @@ impl Walker<'_, '_> {
             }
         };
         let scope = Scope::new(self.names, self.group, self.section, loops.to_vec());
+        let before = self.errors.count();
         let site = Site {
             group: self.group,
             section: self.section,
@@ -490,6 +492,8 @@ impl Walker<'_, '_> {
             Section::Minimize => self.cost(&scope, rel, site),
             _ => self.constraint(&scope, rel, site),
         }
+        // The same mistake twice in one statement (`u * u`) is one error.
+        self.errors.dedup_since(before);
     }
 
     fn cost(&mut self, scope: &Scope, rel: Relation, site: Site) {
@@ -530,6 +534,15 @@ impl Walker<'_, '_> {
     fn constraint(&mut self, scope: &Scope, rel: Relation, site: Site) {
         let Relation { sides, ops, tokens } = rel;
         if ops.is_empty() {
+            if let Expr::Binary(b) = &sides[0]
+                && matches!(b.op, BinOp::Lt(_) | BinOp::Gt(_))
+            {
+                self.errors.at(
+                    b.op,
+                    "strict inequalities are not constraints: use `<=` or `>=`",
+                );
+                return;
+            }
             self.errors.at(
                 &tokens,
                 "expected a constraint: `a == b`, `a <= b`, `a >= b` or `lo <= e <= hi`",
@@ -609,7 +622,7 @@ impl Walker<'_, '_> {
             {
                 self.errors.at(
                     &tokens,
-                    format!("empty bounds: the lower bound {a} is above the upper bound {b}"),
+                    format!("empty bounds: the lower bound {a:?} is above the upper bound {b:?}"),
                 );
                 return;
             }
@@ -885,9 +898,14 @@ fn vector_difference(l: &Out, r: &Out, n: usize) -> TokenStream {
     )
     .tokens();
     let n = syn::Index::from(n);
+    // Spanned at the user's sides, so that a function returning the wrong
+    // size is reported there.
+    let (ls, rs) = (l.expr.span(), r.expr.span());
+    let lhs = quote_spanned!(ls=> let __gne_lhs: [#lt; #n] = #le;);
+    let rhs = quote_spanned!(rs=> let __gne_rhs: [#rt; #n] = #re;);
     quote! {
-        let __gne_lhs: [#lt; #n] = #le;
-        let __gne_rhs: [#rt; #n] = #re;
+        #lhs
+        #rhs
         ::core::array::from_fn(|__gne_c| #d)
     }
 }

@@ -1,0 +1,9 @@
+use gne_macros::game;
+
+game! {
+    pub struct G {
+        player p { var x; minimize x * x; subject_to { 2.0 <= x <= 1.0; } }
+    }
+}
+
+fn main() {}
