@@ -2,6 +2,8 @@
 //! `tests/tests/` (and by the drift check of `docs/generated/`), and the
 //! independent checks those tests run on them.
 #![warn(missing_docs)]
+// Index loops read like the formulas they check.
+#![allow(clippy::needless_range_loop)]
 
 pub mod check;
 pub mod harker;

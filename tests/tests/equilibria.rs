@@ -4,6 +4,8 @@
 //! example game, the assembled KKT function `F` against the costs and
 //! constraints, and its Jacobian against finite differences of `F`.
 
+#![allow(clippy::needless_range_loop)]
+
 use gne_core::game::{
     CertificateSettings, Game, GameSolver, KktSystem, SharedWeights, Start, certify_solution,
 };

@@ -1,6 +1,8 @@
 //! The three-car game written with `game!`: its structure, and its elements
 //! against the hand-derived costs and constraints.
 
+#![allow(clippy::needless_range_loop)]
+
 use gne_core::element::{DerivativeOrder, ElementOutput};
 use gne_core::game::{ElementKind, Game, GameError, PlayerLayout};
 use gne_tests::check::{Points, check_element_derivatives, local};

@@ -45,7 +45,7 @@ pub fn element_structs(game: &Game) -> TokenStream {
                     quote!(let #b: [D; #dim] = [#(#idx),*];)
                 }
             };
-            offset += slot.piece.len();
+            offset += slot.piece.count();
             code
         });
         let body = &t.body;

@@ -4,9 +4,44 @@
 use proc_macro2::TokenStream;
 use quote::quote;
 
-use crate::ir::Game;
+use crate::ir::{BoundTarget, Game};
+
+/// What of the helpers a game uses.
+struct Uses {
+    staged_refs: bool,
+    runtime_components: bool,
+    duplicates: bool,
+    staged_vector: bool,
+    staged_scalar: bool,
+    vector: bool,
+}
+
+fn uses(game: &Game) -> Uses {
+    let vars = || game.groups.iter().flat_map(|g| &g.vars);
+    Uses {
+        staged_refs: game
+            .elements
+            .iter()
+            .flat_map(|t| &t.keys)
+            .chain(game.bounds.iter().map(|b| &b.key))
+            .any(|k| k.stage.is_some()),
+        runtime_components: game
+            .elements
+            .iter()
+            .any(|t| !t.runtime_components.is_empty())
+            || game
+                .bounds
+                .iter()
+                .any(|b| matches!(b.target, BoundTarget::Dynamic(..))),
+        duplicates: game.elements.iter().any(|t| t.check_duplicates),
+        staged_vector: vars().any(|v| v.stages.is_some() && v.vector),
+        staged_scalar: vars().any(|v| v.stages.is_some() && !v.vector),
+        vector: vars().any(|v| v.vector),
+    }
+}
 
 pub fn helpers(game: &Game) -> TokenStream {
+    let u = uses(game);
     let sources = game.bounds.iter().map(|b| {
         let who = match b.site.group {
             Some(g) => {
@@ -24,10 +59,29 @@ pub fn helpers(game: &Game) -> TokenStream {
         quote!((#desc, #params))
     });
     let nsources = game.bounds.len();
-    quote! {
+    let always_a = quote! {
         /// Where each simple bound comes from: (statement, parameters it reads).
         const __GNE_BOUND_SOURCES: [(&str, &str); #nsources] = [#(#sources),*];
 
+                /// The next block of `dim` components per stage over `first..end`,
+        /// starting at `*offset`: `(offset, first, end)`.
+        fn __gne_block(
+            offset: &mut usize,
+            first: usize,
+            end: usize,
+            dim: usize,
+        ) -> ::core::result::Result<(usize, usize, usize), ::gne_core::game::GameError> {
+            let start = *offset;
+            *offset = (end - first)
+                .checked_mul(dim)
+                .and_then(|len| start.checked_add(len))
+                .ok_or_else(|| ::gne_core::game::GameError::Structure(
+                    ::std::string::String::from("the number of variables overflows usize")))?;
+            ::core::result::Result::Ok((start, first, end))
+        }
+
+    };
+    let stage_base = (u.staged_refs).then(|| quote! {
         /// Index in `x` of the first component of `stage` of a block
         /// `(offset, first stage, end stage)`.
         fn __gne_stage_base(
@@ -47,6 +101,8 @@ pub fn helpers(game: &Game) -> TokenStream {
             ::core::result::Result::Ok(offset + (stage as usize - first) * dim)
         }
 
+    });
+    let component = (u.runtime_components).then(|| quote! {
         /// A component index known only at runtime, checked against `dim`.
         fn __gne_component(
             j: isize,
@@ -61,6 +117,8 @@ pub fn helpers(game: &Game) -> TokenStream {
             ::core::result::Result::Ok(j as usize)
         }
 
+    });
+    let distinct = (u.duplicates).then(|| quote! {
         /// An element must not read a variable twice.
         fn __gne_distinct(
             vars: &[usize],
@@ -78,6 +136,8 @@ pub fn helpers(game: &Game) -> TokenStream {
             ::core::result::Result::Ok(())
         }
 
+    });
+    let bounds = quote! {
         /// Box bounds being collected, with the statement that set each one.
         struct __GneBounds {
             lower: ::std::vec::Vec<f64>,
@@ -159,18 +219,28 @@ pub fn helpers(game: &Game) -> TokenStream {
             }
         }
 
-        fn __gne_read_vector<const N: usize>(x: &[f64], at: usize) -> [f64; N] {
-            ::core::array::from_fn(|j| x[at + j])
-        }
+    };
+    let read_vector = (u.vector).then(|| {
+        quote! {
+            fn __gne_read_vector<const N: usize>(x: &[f64], at: usize) -> [f64; N] {
+                ::core::array::from_fn(|j| x[at + j])
+            }
 
+        }
+    });
+    let read_staged = (u.staged_vector).then(|| quote! {
         fn __gne_read_staged<const N: usize>(x: &[f64], block: (usize, usize, usize)) -> ::std::vec::Vec<[f64; N]> {
             (0..block.2 - block.1).map(|n| __gne_read_vector::<N>(x, block.0 + n * N)).collect()
         }
 
+    });
+    let read_staged_scalar = (u.staged_scalar).then(|| quote! {
         fn __gne_read_staged_scalar(x: &[f64], block: (usize, usize, usize)) -> ::std::vec::Vec<f64> {
             x[block.0..block.0 + (block.2 - block.1)].to_vec()
         }
 
+    });
+    let write_staged = (u.staged_vector || u.staged_scalar).then(|| quote! {
         fn __gne_write_staged<const N: usize>(
             out: &mut [f64],
             block: (usize, usize, usize),
@@ -189,6 +259,8 @@ pub fn helpers(game: &Game) -> TokenStream {
             ::core::result::Result::Ok(())
         }
 
+    });
+    let write_staged_scalar = (u.staged_scalar).then(|| quote! {
         fn __gne_write_staged_scalar(
             out: &mut [f64],
             block: (usize, usize, usize),
@@ -197,5 +269,17 @@ pub fn helpers(game: &Game) -> TokenStream {
         ) -> ::core::result::Result<(), ::gne_core::game::GameError> {
             __gne_write_staged::<1>(out, block, &values.iter().map(|v| [*v]).collect::<::std::vec::Vec<_>>(), what)
         }
+    });
+    quote! {
+        #always_a
+        #stage_base
+        #component
+        #distinct
+        #bounds
+        #read_vector
+        #read_staged
+        #read_staged_scalar
+        #write_staged
+        #write_staged_scalar
     }
 }

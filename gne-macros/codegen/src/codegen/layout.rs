@@ -48,7 +48,7 @@ pub fn layout(game: &Game) -> TokenStream {
             let dim = var.dim;
             let vname = var.name.to_string();
             let stages = match &var.stages {
-                None => quote!(let (__gne_s0, __gne_s1) = (0usize, 1usize);),
+                None => quote!(),
                 Some(r) => {
                     let (start, end) = (&r.start.tokens, &r.end.tokens);
                     let end = if r.inclusive {
@@ -91,14 +91,13 @@ pub fn layout(game: &Game) -> TokenStream {
                     }
                 }
             };
+            let (first, end) = match &var.stages {
+                None => (quote!(0), quote!(1)),
+                Some(_) => (quote!(__gne_s0), quote!(__gne_s1)),
+            };
             per_var.push(quote! {
                 #stages
-                #bf[#p] = (__gne_off, __gne_s0, __gne_s1);
-                __gne_off = (__gne_s1 - __gne_s0)
-                    .checked_mul(#dim)
-                    .and_then(|len| __gne_off.checked_add(len))
-                    .ok_or_else(|| ::gne_core::game::GameError::Structure(
-                        ::std::string::String::from("the number of variables overflows usize")))?;
+                #bf[#p] = __gne_block(&mut __gne_off, #first, #end, #dim)?;
             });
             blocks_per_var.push(quote! {
                 let (offset, first, end) = self.#bf[#p];

@@ -75,11 +75,13 @@ fn base_index(game: &Game, key: &RefKey) -> TokenStream {
     let field = block_field(key.group, key.var);
     let p = &key.player.runtime;
     let dim = game.groups[key.group].vars[key.var].dim;
-    let stage = match &key.stage {
-        Some(s) => s.signed_tokens(),
-        None => quote!(0),
-    };
-    quote!(__gne_stage_base(__gne_layout.#field[#p], #stage, #dim, &__gne_what)?)
+    match &key.stage {
+        Some(s) => {
+            let stage = s.signed_tokens();
+            quote!(__gne_stage_base(__gne_layout.#field[#p], #stage, #dim, &__gne_what)?)
+        }
+        None => quote!(__gne_layout.#field[#p].0),
+    }
 }
 
 fn bound_code(game: &Game, n: usize, b: &BoundTemplate) -> TokenStream {
@@ -188,6 +190,7 @@ fn element_code(game: &Game, t: &ElementTemplate) -> TokenStream {
     let gathers = t.slots.iter().map(|slot| {
         let base = base_index(game, &t.keys[slot.key]);
         match slot.piece {
+            SlotPiece::Whole { dim: 1, .. } => quote!(__gne_vars.push(#base);),
             SlotPiece::Whole { dim, .. } => quote! {
                 let __gne_b: usize = #base;
                 __gne_vars.extend(__gne_b..__gne_b + #dim);

@@ -524,7 +524,7 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                 "a comparison inside an expression: write constraints as `a <= b`, `a >= b`, \
                  `a == b` or `lo <= e <= hi` at the top level of a statement"
             };
-            self.errors.at(&b.op, msg);
+            self.errors.at(b.op, msg);
             return Out::poisoned(e);
         }
         let l = self.value(&b.left);
@@ -535,7 +535,7 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
         if !arithmetic {
             if matches!(b.op, BinOp::And(_) | BinOp::Or(_)) || is_assign(&b.op) {
                 self.errors.at(
-                    &b.op,
+                    b.op,
                     "not an arithmetic operator: costs and constraints are numbers",
                 );
                 return Out::poisoned(e);
@@ -840,7 +840,7 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                     self.errors.at(*c, format!("component index out of range: `{text}`: {msg}; `{name}` has {} components", v.dim));
                     return Out::poisoned(e);
                 }
-                piece = UsePiece::Dynamic(ci);
+                piece = UsePiece::Dynamic(Box::new(ci));
             }
             shape = Shape::Scalar;
         }

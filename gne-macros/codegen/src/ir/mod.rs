@@ -231,7 +231,7 @@ pub enum SlotPiece {
 
 impl SlotPiece {
     /// Number of local variables.
-    pub fn len(self) -> usize {
+    pub fn count(self) -> usize {
         match self {
             SlotPiece::Whole { dim, .. } => dim,
             SlotPiece::Component(_) => 1,
@@ -264,7 +264,7 @@ pub struct ElementTemplate {
 impl ElementTemplate {
     /// Number of local variables `K`.
     pub fn num_vars(&self) -> usize {
-        self.slots.iter().map(|s| s.piece.len()).sum()
+        self.slots.iter().map(|s| s.piece.count()).sum()
     }
 }
 
@@ -276,7 +276,7 @@ pub enum BoundTarget {
     /// One component known at compile time.
     Component(usize),
     /// One component known at runtime.
-    Dynamic(IntExpr, usize),
+    Dynamic(Box<IntExpr>, usize),
 }
 
 /// A simple bound `lo <= v <= hi` (or `v == c`) on a bare variable.

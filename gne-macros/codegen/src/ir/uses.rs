@@ -27,7 +27,7 @@ pub enum UsePiece {
     /// A component known at compile time.
     Component(usize),
     /// A component known at runtime.
-    Dynamic(IntExpr),
+    Dynamic(Box<IntExpr>),
 }
 
 struct Use {
@@ -170,7 +170,7 @@ impl UseTable {
                             quote_spanned!(u.span=> #b[#c])
                         }
                         UsePiece::Dynamic(j) => {
-                            runtime_components.push((k, j.clone(), var.dim));
+                            runtime_components.push((k, (**j).clone(), var.dim));
                             let j = &j.tokens;
                             quote_spanned!(u.span=> #b[#j])
                         }

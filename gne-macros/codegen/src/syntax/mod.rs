@@ -112,7 +112,7 @@ pub struct RangeDef {
 /// An item of a `minimize`, `subject_to` or `shared` block.
 pub enum Item {
     /// `for k in a..b { items }`
-    Loop(LoopDef),
+    Loop(Box<LoopDef>),
     /// One cost term or constraint (the tokens up to `;`).
     Stmt(TokenStream),
 }

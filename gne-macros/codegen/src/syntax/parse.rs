@@ -311,7 +311,7 @@ fn parse_items(input: ParseStream) -> syn::Result<Vec<Item>> {
             let body;
             braced!(body in input);
             let body = parse_items(&body)?;
-            items.push(Item::Loop(LoopDef { var, range, body }));
+            items.push(Item::Loop(Box::new(LoopDef { var, range, body })));
             if input.peek(Token![;]) {
                 input.parse::<Token![;]>()?;
             }

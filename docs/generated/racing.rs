@@ -1,0 +1,971 @@
+// The expansion of the `game!` invocation in `tests/src/racing.rs`,
+// pretty-printed. Generated; do not edit. A test checks that it matches
+// what the macro emits; regenerate with
+//     GNE_BLESS=1 cargo test -p gne-tests --test generated_docs
+//
+// The game as written:
+//
+// game! {
+//     /// Two cars racing (specs/racing.md), written once for both cars.
+//     pub struct Racing {
+//         params {
+//             /// Number of stages `N`.
+//             horizon: usize,
+//             /// Time step of a stage.
+//             dt: f64,
+//             /// Input weight.
+//             beta_u: f64,
+//             /// Safety distance.
+//             d_safe: f64,
+//             /// Speed limit of each car.
+//             v_max: [f64; 2],
+//             /// Initial state of each car.
+//             init: [[f64; 6]; 2],
+//             /// The track.
+//             track: Track,
+//         }
+//         players car[i] for i in 0..2 {
+//             state x: [6] over 0..=horizon, x[0] = init[i];
+//             input u: [2] over 0..horizon;
+//             minimize {
+//                 -x[horizon][2] + car[1 - i].x[horizon][2];
+//                 for k in 0..horizon { (u[k][0] * u[k][0] + u[k][1] * u[k][1]) * (beta_u / 2.0) }
+//             }
+//             subject_to {
+//                 for k in 0..horizon { x[k + 1] == rk4_step(&track, &x[k], &u[k], dt); }
+//                 for k in 0..horizon { -2.1 <= u[k][0] <= 2.1; -0.436 <= u[k][1] <= 0.436; }
+//                 for k in 1..=horizon { 0.0 <= x[k][0] <= v_max[i]; -0.55 <= x[k][3] <= 0.55; }
+//             }
+//         }
+//         shared {
+//             for k in 1..=horizon {
+//                 (car[0].x[k][4] - car[1].x[k][4]).powi(2) + (car[0].x[k][5] - car[1].x[k][5]).powi(2) >= d_safe * d_safe;
+//             }
+//         }
+//     }
+// }
+
+/// Two cars racing (specs/racing.md), written once for both cars.
+pub struct Racing {
+    /// Number of stages `N`.
+    pub horizon: usize,
+    /// Time step of a stage.
+    pub dt: f64,
+    /// Input weight.
+    pub beta_u: f64,
+    /// Safety distance.
+    pub d_safe: f64,
+    /// Speed limit of each car.
+    pub v_max: [f64; 2],
+    /// Initial state of each car.
+    pub init: [[f64; 6]; 2],
+    /// The track.
+    pub track: Track,
+}
+/// Identifies one element (cost term or constraint) of [`Racing`]: which statement, and the values of its player index and loop variables.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum RacingKey {
+    /// `car[i].minimize[0]`: `-x[horizon][2] + car[1 - i].x[horizon][2]`
+    CarMinimize0 {
+        /// Value of `i`.
+        i: usize,
+    },
+    /// `car[i].minimize[1][k]`: `(u[k][0] * u[k][0] + u[k][1] * u[k][1]) * (beta_u / 2.0)`
+    CarMinimize1 {
+        /// Value of `i`.
+        i: usize,
+        /// Value of `k`.
+        k: usize,
+    },
+    /// `car[i].subject_to[0][k]`: `x[k + 1] == rk4_step(&track, &x[k], &u[k], dt)`
+    CarSubjectTo0 {
+        /// Value of `i`.
+        i: usize,
+        /// Value of `k`.
+        k: usize,
+    },
+    /// `shared[0][k]`: `(car[0].x[k][4] - car[1].x[k][4]).powi(2) + (car[0].x[k][5] - car[1].x[k][5]).powi(2) >= d_safe * d_safe`
+    Shared0 {
+        /// Value of `k`.
+        k: usize,
+    },
+}
+/// The decision variables of player `car[i]` of [`Racing`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RacingCarProfile {
+    /// `x` over `0..=horizon`: entry `n` is stage `first + n` (the first stage of `0..=horizon`).
+    pub x: ::std::vec::Vec<[f64; 6usize]>,
+    /// `u` over `0..horizon`: entry `n` is stage `first + n` (the first stage of `0..horizon`).
+    pub u: ::std::vec::Vec<[f64; 2usize]>,
+}
+/// A primal vector of [`Racing`] read player by player (see `Racing::profile`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RacingProfile {
+    /// Players `car[0]` to `car[1]`.
+    pub car: [RacingCarProfile; 2usize],
+}
+#[allow(
+    unused_variables,
+    unused_parens,
+    unused_braces,
+    dead_code,
+    non_camel_case_types,
+    clippy::all
+)]
+const _: () = {
+    /// Where each simple bound comes from: (statement, parameters it reads).
+    const __GNE_BOUND_SOURCES: [(&str, &str); 5usize] = [
+        ("car[i].declaration `x[0] = init[i]`", "init"),
+        ("car[i].subject_to `-2.1 <= u[k][0] <= 2.1`", ""),
+        ("car[i].subject_to `-0.436 <= u[k][1] <= 0.436`", ""),
+        ("car[i].subject_to `0.0 <= x[k][0] <= v_max[i]`", "v_max"),
+        ("car[i].subject_to `-0.55 <= x[k][3] <= 0.55`", ""),
+    ];
+    /// The next block of `dim` components per stage over `first..end`,
+    /// starting at `*offset`: `(offset, first, end)`.
+    fn __gne_block(
+        offset: &mut usize,
+        first: usize,
+        end: usize,
+        dim: usize,
+    ) -> ::core::result::Result<(usize, usize, usize), ::gne_core::game::GameError> {
+        let start = *offset;
+        *offset = (end - first)
+            .checked_mul(dim)
+            .and_then(|len| start.checked_add(len))
+            .ok_or_else(|| ::gne_core::game::GameError::Structure(
+                ::std::string::String::from("the number of variables overflows usize"),
+            ))?;
+        ::core::result::Result::Ok((start, first, end))
+    }
+    /// Index in `x` of the first component of `stage` of a block
+    /// `(offset, first stage, end stage)`.
+    fn __gne_stage_base(
+        block: (usize, usize, usize),
+        stage: isize,
+        dim: usize,
+        what: &dyn Fn() -> ::std::string::String,
+    ) -> ::core::result::Result<usize, ::gne_core::game::GameError> {
+        let (offset, first, end) = block;
+        if stage < first as isize || stage >= end as isize {
+            return ::core::result::Result::Err(
+                ::gne_core::game::GameError::Structure(
+                    ::std::format!(
+                        "{}: stage {} is outside the stages {}..{} of the variable; \
+                     check the loop ranges against the variable's stages",
+                        what(), stage, first, end
+                    ),
+                ),
+            );
+        }
+        ::core::result::Result::Ok(offset + (stage as usize - first) * dim)
+    }
+    /// Box bounds being collected, with the statement that set each one.
+    struct __GneBounds {
+        lower: ::std::vec::Vec<f64>,
+        upper: ::std::vec::Vec<f64>,
+        lower_from: ::std::vec::Vec<usize>,
+        upper_from: ::std::vec::Vec<usize>,
+    }
+    impl __GneBounds {
+        fn new(n: usize) -> Self {
+            __GneBounds {
+                lower: ::std::vec![f64::NEG_INFINITY; n],
+                upper: ::std::vec![f64::INFINITY; n],
+                lower_from: ::std::vec![usize::MAX; n],
+                upper_from: ::std::vec![usize::MAX; n],
+            }
+        }
+        fn error(
+            source: usize,
+            other: usize,
+            reason: ::std::string::String,
+        ) -> ::gne_core::game::GameError {
+            let params = [source, other]
+                .iter()
+                .filter_map(|s| __GNE_BOUND_SOURCES.get(*s))
+                .map(|s| s.1)
+                .find(|p| !p.is_empty());
+            match params {
+                ::core::option::Option::Some(name) => {
+                    ::gne_core::game::GameError::InvalidParameter {
+                        name: name.to_string(),
+                        reason,
+                    }
+                }
+                ::core::option::Option::None => {
+                    ::gne_core::game::GameError::Structure(reason)
+                }
+            }
+        }
+        /// Intersects the bounds of `index` with `[lower, upper]`.
+        fn apply(
+            &mut self,
+            index: usize,
+            lower: ::core::option::Option<f64>,
+            upper: ::core::option::Option<f64>,
+            source: usize,
+            what: &dyn Fn() -> ::std::string::String,
+        ) -> ::core::result::Result<(), ::gne_core::game::GameError> {
+            if let ::core::option::Option::Some(lo) = lower {
+                if lo.is_nan() || lo == f64::INFINITY {
+                    return ::core::result::Result::Err(
+                        Self::error(
+                            source,
+                            usize::MAX,
+                            ::std::format!(
+                                "{}: the lower bound is {}; give a finite number (or -inf for none)",
+                                what(), lo
+                            ),
+                        ),
+                    );
+                }
+                if lo > self.lower[index] {
+                    self.lower[index] = lo;
+                    self.lower_from[index] = source;
+                }
+            }
+            if let ::core::option::Option::Some(hi) = upper {
+                if hi.is_nan() || hi == f64::NEG_INFINITY {
+                    return ::core::result::Result::Err(
+                        Self::error(
+                            source,
+                            usize::MAX,
+                            ::std::format!(
+                                "{}: the upper bound is {}; give a finite number (or inf for none)",
+                                what(), hi
+                            ),
+                        ),
+                    );
+                }
+                if hi < self.upper[index] {
+                    self.upper[index] = hi;
+                    self.upper_from[index] = source;
+                }
+            }
+            if self.lower[index] > self.upper[index] {
+                let other = if self.lower_from[index] == source {
+                    self.upper_from[index]
+                } else {
+                    self.lower_from[index]
+                };
+                let other_text = __GNE_BOUND_SOURCES.get(other).map_or("", |s| s.0);
+                let note = if other != source && !other_text.is_empty() {
+                    ::std::format!(" (the other bound comes from {})", other_text)
+                } else {
+                    ::std::string::String::new()
+                };
+                return ::core::result::Result::Err(
+                    Self::error(
+                        source,
+                        other,
+                        ::std::format!(
+                            "{}: the lower bound {} is above the upper bound {}{}",
+                            what(), self.lower[index], self.upper[index], note
+                        ),
+                    ),
+                );
+            }
+            ::core::result::Result::Ok(())
+        }
+    }
+    fn __gne_read_vector<const N: usize>(x: &[f64], at: usize) -> [f64; N] {
+        ::core::array::from_fn(|j| x[at + j])
+    }
+    fn __gne_read_staged<const N: usize>(
+        x: &[f64],
+        block: (usize, usize, usize),
+    ) -> ::std::vec::Vec<[f64; N]> {
+        (0..block.2 - block.1)
+            .map(|n| __gne_read_vector::<N>(x, block.0 + n * N))
+            .collect()
+    }
+    fn __gne_write_staged<const N: usize>(
+        out: &mut [f64],
+        block: (usize, usize, usize),
+        values: &[[f64; N]],
+        what: &str,
+    ) -> ::core::result::Result<(), ::gne_core::game::GameError> {
+        if values.len() != block.2 - block.1 {
+            return ::core::result::Result::Err(
+                ::gne_core::game::GameError::Structure(
+                    ::std::format!(
+                        "{} has {} stages, the game expects {} (stages {}..{})", what,
+                        values.len(), block.2 - block.1, block.1, block.2
+                    ),
+                ),
+            );
+        }
+        for (n, v) in values.iter().enumerate() {
+            out[block.0 + n * N..block.0 + (n + 1) * N].copy_from_slice(v);
+        }
+        ::core::result::Result::Ok(())
+    }
+    /// Offsets of every variable block for the current parameters.
+    struct __GneLayout {
+        num_vars: usize,
+        g0_players: [(usize, usize); 2usize],
+        g0_v0: [(usize, usize, usize); 2usize],
+        g0_v1: [(usize, usize, usize); 2usize],
+    }
+    impl __GneLayout {
+        fn players(&self) -> ::std::vec::Vec<::gne_core::game::PlayerLayout> {
+            let mut players = ::std::vec::Vec::with_capacity(2usize);
+            for i in 0..2usize {
+                let (start, end) = self.g0_players[i];
+                players
+                    .push(::gne_core::game::PlayerLayout {
+                        name: ::std::format!("car[{}]", i),
+                        vars: start..end,
+                    });
+            }
+            players
+        }
+        fn blocks(&self) -> ::std::vec::Vec<::gne_core::game::VariableBlock> {
+            let mut blocks = ::std::vec::Vec::new();
+            for i in 0..2usize {
+                let (offset, first, end) = self.g0_v0[i];
+                blocks
+                    .push(::gne_core::game::VariableBlock {
+                        player: 0usize + i,
+                        name: ::std::string::String::from("x"),
+                        offset,
+                        dim: 6usize,
+                        stages: first..end,
+                    });
+                let (offset, first, end) = self.g0_v1[i];
+                blocks
+                    .push(::gne_core::game::VariableBlock {
+                        player: 0usize + i,
+                        name: ::std::string::String::from("u"),
+                        offset,
+                        dim: 2usize,
+                        stages: first..end,
+                    });
+            }
+            blocks
+        }
+    }
+    fn __gne_layout(
+        __gne_game: &Racing,
+    ) -> ::core::result::Result<__GneLayout, ::gne_core::game::GameError> {
+        let mut __gne_off: usize = 0;
+        let mut g0_players = [(0usize, 0usize); 2usize];
+        let mut g0_v0 = [(0usize, 0usize, 0usize); 2usize];
+        let mut g0_v1 = [(0usize, 0usize, 0usize); 2usize];
+        for i in 0..2usize {
+            let __gne_first = __gne_off;
+            let __gne_s0: usize = 0;
+            let __gne_s1: usize = (__gne_game.horizon)
+                .checked_add(1)
+                .ok_or_else(|| ::gne_core::game::GameError::Structure(
+                    ::std::string::String::from("a stage range overflows usize"),
+                ))?;
+            if __gne_s1 <= __gne_s0 {
+                return ::core::result::Result::Err(::gne_core::game::GameError::InvalidParameter {
+                    name: ::std::string::String::from("horizon"),
+                    reason: ::std::format!(
+                        "car[{}].x is over `0..=horizon` = {}..{}, which has no stages; a horizon must be at least one stage",
+                        i, __gne_s0, __gne_s1
+                    ),
+                });
+            }
+            g0_v0[i] = __gne_block(&mut __gne_off, __gne_s0, __gne_s1, 6usize)?;
+            let __gne_s0: usize = 0;
+            let __gne_s1: usize = __gne_game.horizon;
+            if __gne_s1 <= __gne_s0 {
+                return ::core::result::Result::Err(::gne_core::game::GameError::InvalidParameter {
+                    name: ::std::string::String::from("horizon"),
+                    reason: ::std::format!(
+                        "car[{}].u is over `0..horizon` = {}..{}, which has no stages; a horizon must be at least one stage",
+                        i, __gne_s0, __gne_s1
+                    ),
+                });
+            }
+            g0_v1[i] = __gne_block(&mut __gne_off, __gne_s0, __gne_s1, 2usize)?;
+            g0_players[i] = (__gne_first, __gne_off);
+        }
+        ::core::result::Result::Ok(__GneLayout {
+            num_vars: __gne_off,
+            g0_players,
+            g0_v0,
+            g0_v1,
+        })
+    }
+    /// `-x[horizon][2] + car[1 - i].x[horizon][2]`
+    struct __ElemCarMinimize0<'a> {
+        __gne_game: &'a Racing,
+        i: usize,
+    }
+    impl ::gne_core::element::ElementFn<2usize, 1usize> for __ElemCarMinimize0<'_> {
+        #[inline]
+        fn eval<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
+            &self,
+            __gne_v: &[D; 2usize],
+        ) -> [D; 1usize] {
+            let __gne_game: &Racing = self.__gne_game;
+            let i: usize = self.i;
+            let __gne_s0: D = __gne_v[0usize];
+            let __gne_s1: D = __gne_v[1usize];
+            [-__gne_s0 + __gne_s1]
+        }
+    }
+    /// `(u[k][0] * u[k][0] + u[k][1] * u[k][1]) * (beta_u / 2.0)`
+    struct __ElemCarMinimize1<'a> {
+        __gne_game: &'a Racing,
+        i: usize,
+        k: usize,
+    }
+    impl ::gne_core::element::ElementFn<2usize, 1usize> for __ElemCarMinimize1<'_> {
+        #[inline]
+        fn eval<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
+            &self,
+            __gne_v: &[D; 2usize],
+        ) -> [D; 1usize] {
+            let __gne_game: &Racing = self.__gne_game;
+            let i: usize = self.i;
+            let k: usize = self.k;
+            let __gne_s0: D = __gne_v[0usize];
+            let __gne_s1: D = __gne_v[1usize];
+            [(__gne_s0 * __gne_s0 + __gne_s1 * __gne_s1) * (__gne_game.beta_u / 2.0)]
+        }
+    }
+    /// `x[k + 1] == rk4_step(&track, &x[k], &u[k], dt)`
+    struct __ElemCarSubjectTo0<'a> {
+        __gne_game: &'a Racing,
+        i: usize,
+        k: usize,
+    }
+    impl ::gne_core::element::ElementFn<14usize, 6usize> for __ElemCarSubjectTo0<'_> {
+        #[inline]
+        fn eval<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
+            &self,
+            __gne_v: &[D; 14usize],
+        ) -> [D; 6usize] {
+            let __gne_game: &Racing = self.__gne_game;
+            let i: usize = self.i;
+            let k: usize = self.k;
+            let __gne_s0: [D; 6usize] = [
+                __gne_v[0usize],
+                __gne_v[1usize],
+                __gne_v[2usize],
+                __gne_v[3usize],
+                __gne_v[4usize],
+                __gne_v[5usize],
+            ];
+            let __gne_s1: [D; 6usize] = [
+                __gne_v[6usize],
+                __gne_v[7usize],
+                __gne_v[8usize],
+                __gne_v[9usize],
+                __gne_v[10usize],
+                __gne_v[11usize],
+            ];
+            let __gne_s2: [D; 2usize] = [__gne_v[12usize], __gne_v[13usize]];
+            let __gne_lhs: [D; 6] = __gne_s0;
+            let __gne_rhs: [D; 6] = rk4_step(
+                &__gne_game.track,
+                &__gne_s1,
+                &__gne_s2,
+                __gne_game.dt,
+            );
+            ::core::array::from_fn(|__gne_c| __gne_lhs[__gne_c] - __gne_rhs[__gne_c])
+        }
+    }
+    /// `(car[0].x[k][4] - car[1].x[k][4]).powi(2) + (car[0].x[k][5] - car[1].x[k][5]).powi(2) >= d_safe * d_safe`
+    struct __ElemShared0<'a> {
+        __gne_game: &'a Racing,
+        k: usize,
+    }
+    impl ::gne_core::element::ElementFn<4usize, 1usize> for __ElemShared0<'_> {
+        #[inline]
+        fn eval<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
+            &self,
+            __gne_v: &[D; 4usize],
+        ) -> [D; 1usize] {
+            let __gne_game: &Racing = self.__gne_game;
+            let k: usize = self.k;
+            let __gne_s0: D = __gne_v[0usize];
+            let __gne_s1: D = __gne_v[1usize];
+            let __gne_s2: D = __gne_v[2usize];
+            let __gne_s3: D = __gne_v[3usize];
+            [
+                D::from(__gne_game.d_safe * __gne_game.d_safe)
+                    - ((__gne_s0 - __gne_s2).powi(2) + (__gne_s1 - __gne_s3).powi(2)),
+            ]
+        }
+    }
+    impl ::gne_core::game::Game for Racing {
+        type Key = RacingKey;
+        fn structure(
+            &self,
+        ) -> ::core::result::Result<
+            ::gne_core::game::GameStructure<RacingKey>,
+            ::gne_core::game::GameError,
+        > {
+            let __gne_game = self;
+            let __gne_layout = __gne_layout(self)?;
+            let mut __gne_bounds = __GneBounds::new(__gne_layout.num_vars);
+            {
+                for i in 0..2usize {
+                    let __gne_what = || {
+                        ::std::format!(
+                            "{}{}", ::std::format!("car[{}].x[0] = init[i]", i),
+                            " (`x[0]`)"
+                        )
+                    };
+                    let __gne_at: usize = __gne_stage_base(
+                        __gne_layout.g0_v0[i],
+                        0,
+                        6usize,
+                        &__gne_what,
+                    )?;
+                    let __gne_value: [f64; 6usize] = __gne_game.init[i];
+                    for __gne_j in 0..6usize {
+                        __gne_bounds
+                            .apply(
+                                __gne_at + __gne_j,
+                                ::core::option::Option::Some(__gne_value[__gne_j]),
+                                ::core::option::Option::Some(__gne_value[__gne_j]),
+                                0usize,
+                                &__gne_what,
+                            )?;
+                    }
+                }
+            }
+            {
+                for i in 0..2usize {
+                    let __gne_lo: usize = 0;
+                    let __gne_hi: usize = __gne_game.horizon;
+                    for k in __gne_lo..__gne_hi {
+                        let __gne_what = || {
+                            ::std::format!(
+                                "{}{}", ::std::format!("car[{}].subject_to[1][k={}]", i, k),
+                                " (`u[k]`)"
+                            )
+                        };
+                        let __gne_at: usize = __gne_stage_base(
+                            __gne_layout.g0_v1[i],
+                            (k as isize),
+                            2usize,
+                            &__gne_what,
+                        )?;
+                        let __gne_lower: f64 = -2.1;
+                        let __gne_upper: f64 = 2.1;
+                        __gne_bounds
+                            .apply(
+                                __gne_at + 0usize,
+                                ::core::option::Option::Some(__gne_lower),
+                                ::core::option::Option::Some(__gne_upper),
+                                1usize,
+                                &__gne_what,
+                            )?;
+                    }
+                }
+            }
+            {
+                for i in 0..2usize {
+                    let __gne_lo: usize = 0;
+                    let __gne_hi: usize = __gne_game.horizon;
+                    for k in __gne_lo..__gne_hi {
+                        let __gne_what = || {
+                            ::std::format!(
+                                "{}{}", ::std::format!("car[{}].subject_to[2][k={}]", i, k),
+                                " (`u[k]`)"
+                            )
+                        };
+                        let __gne_at: usize = __gne_stage_base(
+                            __gne_layout.g0_v1[i],
+                            (k as isize),
+                            2usize,
+                            &__gne_what,
+                        )?;
+                        let __gne_lower: f64 = -0.436;
+                        let __gne_upper: f64 = 0.436;
+                        __gne_bounds
+                            .apply(
+                                __gne_at + 1usize,
+                                ::core::option::Option::Some(__gne_lower),
+                                ::core::option::Option::Some(__gne_upper),
+                                2usize,
+                                &__gne_what,
+                            )?;
+                    }
+                }
+            }
+            {
+                for i in 0..2usize {
+                    let __gne_lo: usize = 1;
+                    let __gne_hi: usize = __gne_game.horizon;
+                    for k in __gne_lo..=__gne_hi {
+                        let __gne_what = || {
+                            ::std::format!(
+                                "{}{}", ::std::format!("car[{}].subject_to[3][k={}]", i, k),
+                                " (`x[k]`)"
+                            )
+                        };
+                        let __gne_at: usize = __gne_stage_base(
+                            __gne_layout.g0_v0[i],
+                            (k as isize),
+                            6usize,
+                            &__gne_what,
+                        )?;
+                        let __gne_lower: f64 = 0.0;
+                        let __gne_upper: f64 = __gne_game.v_max[i];
+                        __gne_bounds
+                            .apply(
+                                __gne_at + 0usize,
+                                ::core::option::Option::Some(__gne_lower),
+                                ::core::option::Option::Some(__gne_upper),
+                                3usize,
+                                &__gne_what,
+                            )?;
+                    }
+                }
+            }
+            {
+                for i in 0..2usize {
+                    let __gne_lo: usize = 1;
+                    let __gne_hi: usize = __gne_game.horizon;
+                    for k in __gne_lo..=__gne_hi {
+                        let __gne_what = || {
+                            ::std::format!(
+                                "{}{}", ::std::format!("car[{}].subject_to[4][k={}]", i, k),
+                                " (`x[k]`)"
+                            )
+                        };
+                        let __gne_at: usize = __gne_stage_base(
+                            __gne_layout.g0_v0[i],
+                            (k as isize),
+                            6usize,
+                            &__gne_what,
+                        )?;
+                        let __gne_lower: f64 = -0.55;
+                        let __gne_upper: f64 = 0.55;
+                        __gne_bounds
+                            .apply(
+                                __gne_at + 3usize,
+                                ::core::option::Option::Some(__gne_lower),
+                                ::core::option::Option::Some(__gne_upper),
+                                4usize,
+                                &__gne_what,
+                            )?;
+                    }
+                }
+            }
+            let mut __gne_elements = ::std::vec::Vec::with_capacity(4usize);
+            {
+                for i in 0..2usize {
+                    let __gne_what = || ::std::format!("car[{}].minimize[0]", i);
+                    let mut __gne_vars = ::std::vec::Vec::with_capacity(2usize);
+                    let __gne_b: usize = __gne_stage_base(
+                        __gne_layout.g0_v0[i],
+                        (__gne_game.horizon as isize),
+                        6usize,
+                        &__gne_what,
+                    )?;
+                    __gne_vars.push(__gne_b + 2usize);
+                    let __gne_b: usize = __gne_stage_base(
+                        __gne_layout.g0_v0[((1 - (i as isize)) as usize)],
+                        (__gne_game.horizon as isize),
+                        6usize,
+                        &__gne_what,
+                    )?;
+                    __gne_vars.push(__gne_b + 2usize);
+                    __gne_elements
+                        .push(::gne_core::game::ElementSpec {
+                            kind: ::gne_core::game::ElementKind::Cost {
+                                player: 0usize + i,
+                            },
+                            key: RacingKey::CarMinimize0 { i },
+                            vars: __gne_vars,
+                            outputs: 1usize,
+                            label: __gne_what(),
+                        });
+                }
+            }
+            {
+                for i in 0..2usize {
+                    let __gne_lo: usize = 0;
+                    let __gne_hi: usize = __gne_game.horizon;
+                    for k in __gne_lo..__gne_hi {
+                        let __gne_what = || {
+                            ::std::format!("car[{}].minimize[1][k={}]", i, k)
+                        };
+                        let mut __gne_vars = ::std::vec::Vec::with_capacity(2usize);
+                        let __gne_b: usize = __gne_stage_base(
+                            __gne_layout.g0_v1[i],
+                            (k as isize),
+                            2usize,
+                            &__gne_what,
+                        )?;
+                        __gne_vars.push(__gne_b + 0usize);
+                        let __gne_b: usize = __gne_stage_base(
+                            __gne_layout.g0_v1[i],
+                            (k as isize),
+                            2usize,
+                            &__gne_what,
+                        )?;
+                        __gne_vars.push(__gne_b + 1usize);
+                        __gne_elements
+                            .push(::gne_core::game::ElementSpec {
+                                kind: ::gne_core::game::ElementKind::Cost {
+                                    player: 0usize + i,
+                                },
+                                key: RacingKey::CarMinimize1 { i, k },
+                                vars: __gne_vars,
+                                outputs: 1usize,
+                                label: __gne_what(),
+                            });
+                    }
+                }
+            }
+            {
+                for i in 0..2usize {
+                    let __gne_lo: usize = 0;
+                    let __gne_hi: usize = __gne_game.horizon;
+                    for k in __gne_lo..__gne_hi {
+                        let __gne_what = || {
+                            ::std::format!("car[{}].subject_to[0][k={}]", i, k)
+                        };
+                        let mut __gne_vars = ::std::vec::Vec::with_capacity(14usize);
+                        let __gne_b: usize = __gne_stage_base(
+                            __gne_layout.g0_v0[i],
+                            (k as isize) + 1,
+                            6usize,
+                            &__gne_what,
+                        )?;
+                        __gne_vars.extend(__gne_b..__gne_b + 6usize);
+                        let __gne_b: usize = __gne_stage_base(
+                            __gne_layout.g0_v0[i],
+                            (k as isize),
+                            6usize,
+                            &__gne_what,
+                        )?;
+                        __gne_vars.extend(__gne_b..__gne_b + 6usize);
+                        let __gne_b: usize = __gne_stage_base(
+                            __gne_layout.g0_v1[i],
+                            (k as isize),
+                            2usize,
+                            &__gne_what,
+                        )?;
+                        __gne_vars.extend(__gne_b..__gne_b + 2usize);
+                        __gne_elements
+                            .push(::gne_core::game::ElementSpec {
+                                kind: ::gne_core::game::ElementKind::Equality {
+                                    player: 0usize + i,
+                                },
+                                key: RacingKey::CarSubjectTo0 { i, k },
+                                vars: __gne_vars,
+                                outputs: 6usize,
+                                label: __gne_what(),
+                            });
+                    }
+                }
+            }
+            {
+                let __gne_lo: usize = 1;
+                let __gne_hi: usize = __gne_game.horizon;
+                for k in __gne_lo..=__gne_hi {
+                    let __gne_what = || ::std::format!("shared[0][k={}]", k);
+                    let mut __gne_vars = ::std::vec::Vec::with_capacity(4usize);
+                    let __gne_b: usize = __gne_stage_base(
+                        __gne_layout.g0_v0[((0) as usize)],
+                        (k as isize),
+                        6usize,
+                        &__gne_what,
+                    )?;
+                    __gne_vars.push(__gne_b + 4usize);
+                    let __gne_b: usize = __gne_stage_base(
+                        __gne_layout.g0_v0[((0) as usize)],
+                        (k as isize),
+                        6usize,
+                        &__gne_what,
+                    )?;
+                    __gne_vars.push(__gne_b + 5usize);
+                    let __gne_b: usize = __gne_stage_base(
+                        __gne_layout.g0_v0[((1) as usize)],
+                        (k as isize),
+                        6usize,
+                        &__gne_what,
+                    )?;
+                    __gne_vars.push(__gne_b + 4usize);
+                    let __gne_b: usize = __gne_stage_base(
+                        __gne_layout.g0_v0[((1) as usize)],
+                        (k as isize),
+                        6usize,
+                        &__gne_what,
+                    )?;
+                    __gne_vars.push(__gne_b + 5usize);
+                    __gne_elements
+                        .push(::gne_core::game::ElementSpec {
+                            kind: ::gne_core::game::ElementKind::Shared,
+                            key: RacingKey::Shared0 { k },
+                            vars: __gne_vars,
+                            outputs: 1usize,
+                            label: __gne_what(),
+                        });
+                }
+            }
+            ::core::result::Result::Ok(::gne_core::game::GameStructure {
+                players: __gne_layout.players(),
+                blocks: __gne_layout.blocks(),
+                lower: __gne_bounds.lower,
+                upper: __gne_bounds.upper,
+                elements: __gne_elements,
+            })
+        }
+        fn eval_element(
+            &self,
+            key: &RacingKey,
+            x_local: &[f64],
+            order: ::gne_core::element::DerivativeOrder,
+            out: &mut ::gne_core::element::ElementOutput,
+        ) -> ::core::result::Result<(), ::gne_core::element::NonFiniteElement> {
+            match *key {
+                RacingKey::CarMinimize0 { i } => {
+                    ::gne_core::element::evaluate(
+                        &__ElemCarMinimize0 {
+                            __gne_game: self,
+                            i,
+                        },
+                        x_local,
+                        order,
+                        out,
+                    )
+                }
+                RacingKey::CarMinimize1 { i, k } => {
+                    ::gne_core::element::evaluate(
+                        &__ElemCarMinimize1 {
+                            __gne_game: self,
+                            i,
+                            k,
+                        },
+                        x_local,
+                        order,
+                        out,
+                    )
+                }
+                RacingKey::CarSubjectTo0 { i, k } => {
+                    ::gne_core::element::evaluate(
+                        &__ElemCarSubjectTo0 {
+                            __gne_game: self,
+                            i,
+                            k,
+                        },
+                        x_local,
+                        order,
+                        out,
+                    )
+                }
+                RacingKey::Shared0 { k } => {
+                    ::gne_core::element::evaluate(
+                        &__ElemShared0 {
+                            __gne_game: self,
+                            k,
+                        },
+                        x_local,
+                        order,
+                        out,
+                    )
+                }
+            }
+        }
+    }
+    impl Racing {
+        /// Indices of players `car[0]` to `car[1]` in the game's player list.
+        pub const CAR: [usize; 2usize] = [0usize, 1usize];
+        /// Number of players.
+        pub const NUM_PLAYERS: usize = 2usize;
+        /// The index of the player named `name` (as in
+        /// `GameStructure::players`, e.g. `"car1"` or `"car[0]"`).
+        pub fn player_index(name: &str) -> ::core::option::Option<usize> {
+            match name {
+                "car[0]" => ::core::option::Option::Some(0usize),
+                "car[1]" => ::core::option::Option::Some(1usize),
+                _ => ::core::option::Option::None,
+            }
+        }
+        /// Reads a primal vector `x` (laid out as `structure()` says)
+        /// player by player and variable by variable.
+        ///
+        /// # Errors
+        /// `GameError::Structure` if `x` has the wrong length, and the
+        /// errors of `structure()` for invalid parameters.
+        pub fn profile(
+            &self,
+            x: &[f64],
+        ) -> ::core::result::Result<RacingProfile, ::gne_core::game::GameError> {
+            let __gne_layout = __gne_layout(self)?;
+            if x.len() != __gne_layout.num_vars {
+                return ::core::result::Result::Err(
+                    ::gne_core::game::GameError::Structure(
+                        ::std::format!(
+                            "a primal vector of {} has {} entries, but {} were given",
+                            "Racing", __gne_layout.num_vars, x.len()
+                        ),
+                    ),
+                );
+            }
+            ::core::result::Result::Ok(RacingProfile {
+                car: [
+                    {
+                        let __gne_p = 0usize;
+                        RacingCarProfile {
+                            x: __gne_read_staged::<
+                                6usize,
+                            >(x, __gne_layout.g0_v0[__gne_p]),
+                            u: __gne_read_staged::<
+                                2usize,
+                            >(x, __gne_layout.g0_v1[__gne_p]),
+                        }
+                    },
+                    {
+                        let __gne_p = 1usize;
+                        RacingCarProfile {
+                            x: __gne_read_staged::<
+                                6usize,
+                            >(x, __gne_layout.g0_v0[__gne_p]),
+                            u: __gne_read_staged::<
+                                2usize,
+                            >(x, __gne_layout.g0_v1[__gne_p]),
+                        }
+                    },
+                ],
+            })
+        }
+        /// Writes a profile into a primal vector: the inverse of
+        /// [`Self::profile`] (useful for initial guesses).
+        ///
+        /// # Errors
+        /// `GameError::Structure` if a staged variable has the wrong
+        /// number of stages, and the errors of `structure()`.
+        pub fn primal(
+            &self,
+            profile: &RacingProfile,
+        ) -> ::core::result::Result<::std::vec::Vec<f64>, ::gne_core::game::GameError> {
+            let __gne_layout = __gne_layout(self)?;
+            let mut x = ::std::vec![0.0; __gne_layout.num_vars];
+            for __gne_p in 0..2usize {
+                let __gne_player = &profile.car[__gne_p];
+                __gne_write_staged::<
+                    6usize,
+                >(
+                    &mut x,
+                    __gne_layout.g0_v0[__gne_p],
+                    &__gne_player.x,
+                    &::std::format!("{}[{}].{}", "car", __gne_p, "x"),
+                )?;
+                __gne_write_staged::<
+                    2usize,
+                >(
+                    &mut x,
+                    __gne_layout.g0_v1[__gne_p],
+                    &__gne_player.u,
+                    &::std::format!("{}[{}].{}", "car", __gne_p, "u"),
+                )?;
+            }
+            ::core::result::Result::Ok(x)
+        }
+    }
+};

@@ -1,0 +1,816 @@
+// The expansion of the `game!` invocation in `tests/src/three_cars.rs`,
+// pretty-printed. Generated; do not edit. A test checks that it matches
+// what the macro emits; regenerate with
+//     GNE_BLESS=1 cargo test -p gne-tests --test generated_docs
+//
+// The game as written:
+//
+// game! {
+//     /// Three cars on two lanes (paper, section "A simple example").
+//     pub struct ThreeCars {
+//         params {
+//             /// Initial positions of the three cars.
+//             x0: [f64; 3],
+//             /// Time step.
+//             dt: f64,
+//         }
+//         player car1 {
+//             var x; var v;
+//             minimize -x + car2.x + v * v / 2.0;
+//             subject_to { x == x0[0] + v * dt; }
+//         }
+//         player car2 {
+//             var x; var v;
+//             minimize -x + car1.x + v * v / 2.0;
+//             subject_to { x == x0[1] + v * dt; }
+//         }
+//         player car3 {
+//             var x; var v;
+//             minimize -car1.x + car2.x + v * v / 2.0;
+//             subject_to { x == x0[2] + v * dt; }
+//         }
+//         shared { car2.x <= car3.x; }
+//     }
+// }
+
+/// Three cars on two lanes (paper, section "A simple example").
+pub struct ThreeCars {
+    /// Initial positions of the three cars.
+    pub x0: [f64; 3],
+    /// Time step.
+    pub dt: f64,
+}
+/// Identifies one element (cost term or constraint) of [`ThreeCars`]: which statement, and the values of its player index and loop variables.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ThreeCarsKey {
+    /// `car1.minimize[0]`: `-x + car2.x + v * v / 2.0`
+    Car1Minimize0,
+    /// `car1.subject_to[0]`: `x == x0[0] + v * dt`
+    Car1SubjectTo0,
+    /// `car2.minimize[0]`: `-x + car1.x + v * v / 2.0`
+    Car2Minimize0,
+    /// `car2.subject_to[0]`: `x == x0[1] + v * dt`
+    Car2SubjectTo0,
+    /// `car3.minimize[0]`: `-car1.x + car2.x + v * v / 2.0`
+    Car3Minimize0,
+    /// `car3.subject_to[0]`: `x == x0[2] + v * dt`
+    Car3SubjectTo0,
+    /// `shared[0]`: `car2.x <= car3.x`
+    Shared0,
+}
+/// The decision variables of player `car1` of [`ThreeCars`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ThreeCarsCar1Profile {
+    /// `x`.
+    pub x: f64,
+    /// `v`.
+    pub v: f64,
+}
+/// The decision variables of player `car2` of [`ThreeCars`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ThreeCarsCar2Profile {
+    /// `x`.
+    pub x: f64,
+    /// `v`.
+    pub v: f64,
+}
+/// The decision variables of player `car3` of [`ThreeCars`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ThreeCarsCar3Profile {
+    /// `x`.
+    pub x: f64,
+    /// `v`.
+    pub v: f64,
+}
+/// A primal vector of [`ThreeCars`] read player by player (see `ThreeCars::profile`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ThreeCarsProfile {
+    /// Player `car1`.
+    pub car1: ThreeCarsCar1Profile,
+    /// Player `car2`.
+    pub car2: ThreeCarsCar2Profile,
+    /// Player `car3`.
+    pub car3: ThreeCarsCar3Profile,
+}
+#[allow(
+    unused_variables,
+    unused_parens,
+    unused_braces,
+    dead_code,
+    non_camel_case_types,
+    clippy::all
+)]
+const _: () = {
+    /// Where each simple bound comes from: (statement, parameters it reads).
+    const __GNE_BOUND_SOURCES: [(&str, &str); 0usize] = [];
+    /// The next block of `dim` components per stage over `first..end`,
+    /// starting at `*offset`: `(offset, first, end)`.
+    fn __gne_block(
+        offset: &mut usize,
+        first: usize,
+        end: usize,
+        dim: usize,
+    ) -> ::core::result::Result<(usize, usize, usize), ::gne_core::game::GameError> {
+        let start = *offset;
+        *offset = (end - first)
+            .checked_mul(dim)
+            .and_then(|len| start.checked_add(len))
+            .ok_or_else(|| ::gne_core::game::GameError::Structure(
+                ::std::string::String::from("the number of variables overflows usize"),
+            ))?;
+        ::core::result::Result::Ok((start, first, end))
+    }
+    /// Box bounds being collected, with the statement that set each one.
+    struct __GneBounds {
+        lower: ::std::vec::Vec<f64>,
+        upper: ::std::vec::Vec<f64>,
+        lower_from: ::std::vec::Vec<usize>,
+        upper_from: ::std::vec::Vec<usize>,
+    }
+    impl __GneBounds {
+        fn new(n: usize) -> Self {
+            __GneBounds {
+                lower: ::std::vec![f64::NEG_INFINITY; n],
+                upper: ::std::vec![f64::INFINITY; n],
+                lower_from: ::std::vec![usize::MAX; n],
+                upper_from: ::std::vec![usize::MAX; n],
+            }
+        }
+        fn error(
+            source: usize,
+            other: usize,
+            reason: ::std::string::String,
+        ) -> ::gne_core::game::GameError {
+            let params = [source, other]
+                .iter()
+                .filter_map(|s| __GNE_BOUND_SOURCES.get(*s))
+                .map(|s| s.1)
+                .find(|p| !p.is_empty());
+            match params {
+                ::core::option::Option::Some(name) => {
+                    ::gne_core::game::GameError::InvalidParameter {
+                        name: name.to_string(),
+                        reason,
+                    }
+                }
+                ::core::option::Option::None => {
+                    ::gne_core::game::GameError::Structure(reason)
+                }
+            }
+        }
+        /// Intersects the bounds of `index` with `[lower, upper]`.
+        fn apply(
+            &mut self,
+            index: usize,
+            lower: ::core::option::Option<f64>,
+            upper: ::core::option::Option<f64>,
+            source: usize,
+            what: &dyn Fn() -> ::std::string::String,
+        ) -> ::core::result::Result<(), ::gne_core::game::GameError> {
+            if let ::core::option::Option::Some(lo) = lower {
+                if lo.is_nan() || lo == f64::INFINITY {
+                    return ::core::result::Result::Err(
+                        Self::error(
+                            source,
+                            usize::MAX,
+                            ::std::format!(
+                                "{}: the lower bound is {}; give a finite number (or -inf for none)",
+                                what(), lo
+                            ),
+                        ),
+                    );
+                }
+                if lo > self.lower[index] {
+                    self.lower[index] = lo;
+                    self.lower_from[index] = source;
+                }
+            }
+            if let ::core::option::Option::Some(hi) = upper {
+                if hi.is_nan() || hi == f64::NEG_INFINITY {
+                    return ::core::result::Result::Err(
+                        Self::error(
+                            source,
+                            usize::MAX,
+                            ::std::format!(
+                                "{}: the upper bound is {}; give a finite number (or inf for none)",
+                                what(), hi
+                            ),
+                        ),
+                    );
+                }
+                if hi < self.upper[index] {
+                    self.upper[index] = hi;
+                    self.upper_from[index] = source;
+                }
+            }
+            if self.lower[index] > self.upper[index] {
+                let other = if self.lower_from[index] == source {
+                    self.upper_from[index]
+                } else {
+                    self.lower_from[index]
+                };
+                let other_text = __GNE_BOUND_SOURCES.get(other).map_or("", |s| s.0);
+                let note = if other != source && !other_text.is_empty() {
+                    ::std::format!(" (the other bound comes from {})", other_text)
+                } else {
+                    ::std::string::String::new()
+                };
+                return ::core::result::Result::Err(
+                    Self::error(
+                        source,
+                        other,
+                        ::std::format!(
+                            "{}: the lower bound {} is above the upper bound {}{}",
+                            what(), self.lower[index], self.upper[index], note
+                        ),
+                    ),
+                );
+            }
+            ::core::result::Result::Ok(())
+        }
+    }
+    /// Offsets of every variable block for the current parameters.
+    struct __GneLayout {
+        num_vars: usize,
+        g0_players: [(usize, usize); 1usize],
+        g0_v0: [(usize, usize, usize); 1usize],
+        g0_v1: [(usize, usize, usize); 1usize],
+        g1_players: [(usize, usize); 1usize],
+        g1_v0: [(usize, usize, usize); 1usize],
+        g1_v1: [(usize, usize, usize); 1usize],
+        g2_players: [(usize, usize); 1usize],
+        g2_v0: [(usize, usize, usize); 1usize],
+        g2_v1: [(usize, usize, usize); 1usize],
+    }
+    impl __GneLayout {
+        fn players(&self) -> ::std::vec::Vec<::gne_core::game::PlayerLayout> {
+            let mut players = ::std::vec::Vec::with_capacity(3usize);
+            {
+                let __gne_p = 0usize;
+                let (start, end) = self.g0_players[__gne_p];
+                players
+                    .push(::gne_core::game::PlayerLayout {
+                        name: ::std::format!("car1"),
+                        vars: start..end,
+                    });
+            }
+            {
+                let __gne_p = 0usize;
+                let (start, end) = self.g1_players[__gne_p];
+                players
+                    .push(::gne_core::game::PlayerLayout {
+                        name: ::std::format!("car2"),
+                        vars: start..end,
+                    });
+            }
+            {
+                let __gne_p = 0usize;
+                let (start, end) = self.g2_players[__gne_p];
+                players
+                    .push(::gne_core::game::PlayerLayout {
+                        name: ::std::format!("car3"),
+                        vars: start..end,
+                    });
+            }
+            players
+        }
+        fn blocks(&self) -> ::std::vec::Vec<::gne_core::game::VariableBlock> {
+            let mut blocks = ::std::vec::Vec::new();
+            {
+                let __gne_p = 0usize;
+                let (offset, first, end) = self.g0_v0[__gne_p];
+                blocks
+                    .push(::gne_core::game::VariableBlock {
+                        player: 0usize + __gne_p,
+                        name: ::std::string::String::from("x"),
+                        offset,
+                        dim: 1usize,
+                        stages: first..end,
+                    });
+                let (offset, first, end) = self.g0_v1[__gne_p];
+                blocks
+                    .push(::gne_core::game::VariableBlock {
+                        player: 0usize + __gne_p,
+                        name: ::std::string::String::from("v"),
+                        offset,
+                        dim: 1usize,
+                        stages: first..end,
+                    });
+            }
+            {
+                let __gne_p = 0usize;
+                let (offset, first, end) = self.g1_v0[__gne_p];
+                blocks
+                    .push(::gne_core::game::VariableBlock {
+                        player: 1usize + __gne_p,
+                        name: ::std::string::String::from("x"),
+                        offset,
+                        dim: 1usize,
+                        stages: first..end,
+                    });
+                let (offset, first, end) = self.g1_v1[__gne_p];
+                blocks
+                    .push(::gne_core::game::VariableBlock {
+                        player: 1usize + __gne_p,
+                        name: ::std::string::String::from("v"),
+                        offset,
+                        dim: 1usize,
+                        stages: first..end,
+                    });
+            }
+            {
+                let __gne_p = 0usize;
+                let (offset, first, end) = self.g2_v0[__gne_p];
+                blocks
+                    .push(::gne_core::game::VariableBlock {
+                        player: 2usize + __gne_p,
+                        name: ::std::string::String::from("x"),
+                        offset,
+                        dim: 1usize,
+                        stages: first..end,
+                    });
+                let (offset, first, end) = self.g2_v1[__gne_p];
+                blocks
+                    .push(::gne_core::game::VariableBlock {
+                        player: 2usize + __gne_p,
+                        name: ::std::string::String::from("v"),
+                        offset,
+                        dim: 1usize,
+                        stages: first..end,
+                    });
+            }
+            blocks
+        }
+    }
+    fn __gne_layout(
+        __gne_game: &ThreeCars,
+    ) -> ::core::result::Result<__GneLayout, ::gne_core::game::GameError> {
+        let mut __gne_off: usize = 0;
+        let mut g0_players = [(0usize, 0usize); 1usize];
+        let mut g0_v0 = [(0usize, 0usize, 0usize); 1usize];
+        let mut g0_v1 = [(0usize, 0usize, 0usize); 1usize];
+        let mut g1_players = [(0usize, 0usize); 1usize];
+        let mut g1_v0 = [(0usize, 0usize, 0usize); 1usize];
+        let mut g1_v1 = [(0usize, 0usize, 0usize); 1usize];
+        let mut g2_players = [(0usize, 0usize); 1usize];
+        let mut g2_v0 = [(0usize, 0usize, 0usize); 1usize];
+        let mut g2_v1 = [(0usize, 0usize, 0usize); 1usize];
+        {
+            let __gne_p = 0usize;
+            let __gne_first = __gne_off;
+            g0_v0[__gne_p] = __gne_block(&mut __gne_off, 0, 1, 1usize)?;
+            g0_v1[__gne_p] = __gne_block(&mut __gne_off, 0, 1, 1usize)?;
+            g0_players[__gne_p] = (__gne_first, __gne_off);
+        }
+        {
+            let __gne_p = 0usize;
+            let __gne_first = __gne_off;
+            g1_v0[__gne_p] = __gne_block(&mut __gne_off, 0, 1, 1usize)?;
+            g1_v1[__gne_p] = __gne_block(&mut __gne_off, 0, 1, 1usize)?;
+            g1_players[__gne_p] = (__gne_first, __gne_off);
+        }
+        {
+            let __gne_p = 0usize;
+            let __gne_first = __gne_off;
+            g2_v0[__gne_p] = __gne_block(&mut __gne_off, 0, 1, 1usize)?;
+            g2_v1[__gne_p] = __gne_block(&mut __gne_off, 0, 1, 1usize)?;
+            g2_players[__gne_p] = (__gne_first, __gne_off);
+        }
+        ::core::result::Result::Ok(__GneLayout {
+            num_vars: __gne_off,
+            g0_players,
+            g0_v0,
+            g0_v1,
+            g1_players,
+            g1_v0,
+            g1_v1,
+            g2_players,
+            g2_v0,
+            g2_v1,
+        })
+    }
+    /// `-x + car2.x + v * v / 2.0`
+    struct __ElemCar1Minimize0<'a> {
+        __gne_game: &'a ThreeCars,
+    }
+    impl ::gne_core::element::ElementFn<3usize, 1usize> for __ElemCar1Minimize0<'_> {
+        #[inline]
+        fn eval<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
+            &self,
+            __gne_v: &[D; 3usize],
+        ) -> [D; 1usize] {
+            let __gne_game: &ThreeCars = self.__gne_game;
+            let __gne_s0: D = __gne_v[0usize];
+            let __gne_s1: D = __gne_v[1usize];
+            let __gne_s2: D = __gne_v[2usize];
+            [-__gne_s0 + __gne_s1 + __gne_s2 * __gne_s2 / 2.0]
+        }
+    }
+    /// `x == x0[0] + v * dt`
+    struct __ElemCar1SubjectTo0<'a> {
+        __gne_game: &'a ThreeCars,
+    }
+    impl ::gne_core::element::ElementFn<2usize, 1usize> for __ElemCar1SubjectTo0<'_> {
+        #[inline]
+        fn eval<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
+            &self,
+            __gne_v: &[D; 2usize],
+        ) -> [D; 1usize] {
+            let __gne_game: &ThreeCars = self.__gne_game;
+            let __gne_s0: D = __gne_v[0usize];
+            let __gne_s1: D = __gne_v[1usize];
+            [__gne_s0 - (__gne_s1 * __gne_game.dt + __gne_game.x0[0])]
+        }
+    }
+    /// `-x + car1.x + v * v / 2.0`
+    struct __ElemCar2Minimize0<'a> {
+        __gne_game: &'a ThreeCars,
+    }
+    impl ::gne_core::element::ElementFn<3usize, 1usize> for __ElemCar2Minimize0<'_> {
+        #[inline]
+        fn eval<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
+            &self,
+            __gne_v: &[D; 3usize],
+        ) -> [D; 1usize] {
+            let __gne_game: &ThreeCars = self.__gne_game;
+            let __gne_s0: D = __gne_v[0usize];
+            let __gne_s1: D = __gne_v[1usize];
+            let __gne_s2: D = __gne_v[2usize];
+            [-__gne_s0 + __gne_s1 + __gne_s2 * __gne_s2 / 2.0]
+        }
+    }
+    /// `x == x0[1] + v * dt`
+    struct __ElemCar2SubjectTo0<'a> {
+        __gne_game: &'a ThreeCars,
+    }
+    impl ::gne_core::element::ElementFn<2usize, 1usize> for __ElemCar2SubjectTo0<'_> {
+        #[inline]
+        fn eval<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
+            &self,
+            __gne_v: &[D; 2usize],
+        ) -> [D; 1usize] {
+            let __gne_game: &ThreeCars = self.__gne_game;
+            let __gne_s0: D = __gne_v[0usize];
+            let __gne_s1: D = __gne_v[1usize];
+            [__gne_s0 - (__gne_s1 * __gne_game.dt + __gne_game.x0[1])]
+        }
+    }
+    /// `-car1.x + car2.x + v * v / 2.0`
+    struct __ElemCar3Minimize0<'a> {
+        __gne_game: &'a ThreeCars,
+    }
+    impl ::gne_core::element::ElementFn<3usize, 1usize> for __ElemCar3Minimize0<'_> {
+        #[inline]
+        fn eval<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
+            &self,
+            __gne_v: &[D; 3usize],
+        ) -> [D; 1usize] {
+            let __gne_game: &ThreeCars = self.__gne_game;
+            let __gne_s0: D = __gne_v[0usize];
+            let __gne_s1: D = __gne_v[1usize];
+            let __gne_s2: D = __gne_v[2usize];
+            [-__gne_s0 + __gne_s1 + __gne_s2 * __gne_s2 / 2.0]
+        }
+    }
+    /// `x == x0[2] + v * dt`
+    struct __ElemCar3SubjectTo0<'a> {
+        __gne_game: &'a ThreeCars,
+    }
+    impl ::gne_core::element::ElementFn<2usize, 1usize> for __ElemCar3SubjectTo0<'_> {
+        #[inline]
+        fn eval<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
+            &self,
+            __gne_v: &[D; 2usize],
+        ) -> [D; 1usize] {
+            let __gne_game: &ThreeCars = self.__gne_game;
+            let __gne_s0: D = __gne_v[0usize];
+            let __gne_s1: D = __gne_v[1usize];
+            [__gne_s0 - (__gne_s1 * __gne_game.dt + __gne_game.x0[2])]
+        }
+    }
+    /// `car2.x <= car3.x`
+    struct __ElemShared0<'a> {
+        __gne_game: &'a ThreeCars,
+    }
+    impl ::gne_core::element::ElementFn<2usize, 1usize> for __ElemShared0<'_> {
+        #[inline]
+        fn eval<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
+            &self,
+            __gne_v: &[D; 2usize],
+        ) -> [D; 1usize] {
+            let __gne_game: &ThreeCars = self.__gne_game;
+            let __gne_s0: D = __gne_v[0usize];
+            let __gne_s1: D = __gne_v[1usize];
+            [__gne_s0 - __gne_s1]
+        }
+    }
+    impl ::gne_core::game::Game for ThreeCars {
+        type Key = ThreeCarsKey;
+        fn structure(
+            &self,
+        ) -> ::core::result::Result<
+            ::gne_core::game::GameStructure<ThreeCarsKey>,
+            ::gne_core::game::GameError,
+        > {
+            let __gne_game = self;
+            let __gne_layout = __gne_layout(self)?;
+            let mut __gne_bounds = __GneBounds::new(__gne_layout.num_vars);
+            let mut __gne_elements = ::std::vec::Vec::with_capacity(7usize);
+            {
+                let __gne_what = || ::std::format!("car1.minimize[0]");
+                let mut __gne_vars = ::std::vec::Vec::with_capacity(3usize);
+                __gne_vars.push(__gne_layout.g0_v0[0usize].0);
+                __gne_vars.push(__gne_layout.g1_v0[0usize].0);
+                __gne_vars.push(__gne_layout.g0_v1[0usize].0);
+                __gne_elements
+                    .push(::gne_core::game::ElementSpec {
+                        kind: ::gne_core::game::ElementKind::Cost {
+                            player: 0usize,
+                        },
+                        key: ThreeCarsKey::Car1Minimize0,
+                        vars: __gne_vars,
+                        outputs: 1usize,
+                        label: __gne_what(),
+                    });
+            }
+            {
+                let __gne_what = || ::std::format!("car1.subject_to[0]");
+                let mut __gne_vars = ::std::vec::Vec::with_capacity(2usize);
+                __gne_vars.push(__gne_layout.g0_v0[0usize].0);
+                __gne_vars.push(__gne_layout.g0_v1[0usize].0);
+                __gne_elements
+                    .push(::gne_core::game::ElementSpec {
+                        kind: ::gne_core::game::ElementKind::Equality {
+                            player: 0usize,
+                        },
+                        key: ThreeCarsKey::Car1SubjectTo0,
+                        vars: __gne_vars,
+                        outputs: 1usize,
+                        label: __gne_what(),
+                    });
+            }
+            {
+                let __gne_what = || ::std::format!("car2.minimize[0]");
+                let mut __gne_vars = ::std::vec::Vec::with_capacity(3usize);
+                __gne_vars.push(__gne_layout.g1_v0[0usize].0);
+                __gne_vars.push(__gne_layout.g0_v0[0usize].0);
+                __gne_vars.push(__gne_layout.g1_v1[0usize].0);
+                __gne_elements
+                    .push(::gne_core::game::ElementSpec {
+                        kind: ::gne_core::game::ElementKind::Cost {
+                            player: 1usize,
+                        },
+                        key: ThreeCarsKey::Car2Minimize0,
+                        vars: __gne_vars,
+                        outputs: 1usize,
+                        label: __gne_what(),
+                    });
+            }
+            {
+                let __gne_what = || ::std::format!("car2.subject_to[0]");
+                let mut __gne_vars = ::std::vec::Vec::with_capacity(2usize);
+                __gne_vars.push(__gne_layout.g1_v0[0usize].0);
+                __gne_vars.push(__gne_layout.g1_v1[0usize].0);
+                __gne_elements
+                    .push(::gne_core::game::ElementSpec {
+                        kind: ::gne_core::game::ElementKind::Equality {
+                            player: 1usize,
+                        },
+                        key: ThreeCarsKey::Car2SubjectTo0,
+                        vars: __gne_vars,
+                        outputs: 1usize,
+                        label: __gne_what(),
+                    });
+            }
+            {
+                let __gne_what = || ::std::format!("car3.minimize[0]");
+                let mut __gne_vars = ::std::vec::Vec::with_capacity(3usize);
+                __gne_vars.push(__gne_layout.g0_v0[0usize].0);
+                __gne_vars.push(__gne_layout.g1_v0[0usize].0);
+                __gne_vars.push(__gne_layout.g2_v1[0usize].0);
+                __gne_elements
+                    .push(::gne_core::game::ElementSpec {
+                        kind: ::gne_core::game::ElementKind::Cost {
+                            player: 2usize,
+                        },
+                        key: ThreeCarsKey::Car3Minimize0,
+                        vars: __gne_vars,
+                        outputs: 1usize,
+                        label: __gne_what(),
+                    });
+            }
+            {
+                let __gne_what = || ::std::format!("car3.subject_to[0]");
+                let mut __gne_vars = ::std::vec::Vec::with_capacity(2usize);
+                __gne_vars.push(__gne_layout.g2_v0[0usize].0);
+                __gne_vars.push(__gne_layout.g2_v1[0usize].0);
+                __gne_elements
+                    .push(::gne_core::game::ElementSpec {
+                        kind: ::gne_core::game::ElementKind::Equality {
+                            player: 2usize,
+                        },
+                        key: ThreeCarsKey::Car3SubjectTo0,
+                        vars: __gne_vars,
+                        outputs: 1usize,
+                        label: __gne_what(),
+                    });
+            }
+            {
+                let __gne_what = || ::std::format!("shared[0]");
+                let mut __gne_vars = ::std::vec::Vec::with_capacity(2usize);
+                __gne_vars.push(__gne_layout.g1_v0[0usize].0);
+                __gne_vars.push(__gne_layout.g2_v0[0usize].0);
+                __gne_elements
+                    .push(::gne_core::game::ElementSpec {
+                        kind: ::gne_core::game::ElementKind::Shared,
+                        key: ThreeCarsKey::Shared0,
+                        vars: __gne_vars,
+                        outputs: 1usize,
+                        label: __gne_what(),
+                    });
+            }
+            ::core::result::Result::Ok(::gne_core::game::GameStructure {
+                players: __gne_layout.players(),
+                blocks: __gne_layout.blocks(),
+                lower: __gne_bounds.lower,
+                upper: __gne_bounds.upper,
+                elements: __gne_elements,
+            })
+        }
+        fn eval_element(
+            &self,
+            key: &ThreeCarsKey,
+            x_local: &[f64],
+            order: ::gne_core::element::DerivativeOrder,
+            out: &mut ::gne_core::element::ElementOutput,
+        ) -> ::core::result::Result<(), ::gne_core::element::NonFiniteElement> {
+            match *key {
+                ThreeCarsKey::Car1Minimize0 => {
+                    ::gne_core::element::evaluate(
+                        &__ElemCar1Minimize0 {
+                            __gne_game: self,
+                        },
+                        x_local,
+                        order,
+                        out,
+                    )
+                }
+                ThreeCarsKey::Car1SubjectTo0 => {
+                    ::gne_core::element::evaluate(
+                        &__ElemCar1SubjectTo0 {
+                            __gne_game: self,
+                        },
+                        x_local,
+                        order,
+                        out,
+                    )
+                }
+                ThreeCarsKey::Car2Minimize0 => {
+                    ::gne_core::element::evaluate(
+                        &__ElemCar2Minimize0 {
+                            __gne_game: self,
+                        },
+                        x_local,
+                        order,
+                        out,
+                    )
+                }
+                ThreeCarsKey::Car2SubjectTo0 => {
+                    ::gne_core::element::evaluate(
+                        &__ElemCar2SubjectTo0 {
+                            __gne_game: self,
+                        },
+                        x_local,
+                        order,
+                        out,
+                    )
+                }
+                ThreeCarsKey::Car3Minimize0 => {
+                    ::gne_core::element::evaluate(
+                        &__ElemCar3Minimize0 {
+                            __gne_game: self,
+                        },
+                        x_local,
+                        order,
+                        out,
+                    )
+                }
+                ThreeCarsKey::Car3SubjectTo0 => {
+                    ::gne_core::element::evaluate(
+                        &__ElemCar3SubjectTo0 {
+                            __gne_game: self,
+                        },
+                        x_local,
+                        order,
+                        out,
+                    )
+                }
+                ThreeCarsKey::Shared0 => {
+                    ::gne_core::element::evaluate(
+                        &__ElemShared0 { __gne_game: self },
+                        x_local,
+                        order,
+                        out,
+                    )
+                }
+            }
+        }
+    }
+    impl ThreeCars {
+        /// Index of player `car1` in the game's player list.
+        pub const CAR1: usize = 0usize;
+        /// Index of player `car2` in the game's player list.
+        pub const CAR2: usize = 1usize;
+        /// Index of player `car3` in the game's player list.
+        pub const CAR3: usize = 2usize;
+        /// Number of players.
+        pub const NUM_PLAYERS: usize = 3usize;
+        /// The index of the player named `name` (as in
+        /// `GameStructure::players`, e.g. `"car1"` or `"car[0]"`).
+        pub fn player_index(name: &str) -> ::core::option::Option<usize> {
+            match name {
+                "car1" => ::core::option::Option::Some(0usize),
+                "car2" => ::core::option::Option::Some(1usize),
+                "car3" => ::core::option::Option::Some(2usize),
+                _ => ::core::option::Option::None,
+            }
+        }
+        /// Reads a primal vector `x` (laid out as `structure()` says)
+        /// player by player and variable by variable.
+        ///
+        /// # Errors
+        /// `GameError::Structure` if `x` has the wrong length, and the
+        /// errors of `structure()` for invalid parameters.
+        pub fn profile(
+            &self,
+            x: &[f64],
+        ) -> ::core::result::Result<ThreeCarsProfile, ::gne_core::game::GameError> {
+            let __gne_layout = __gne_layout(self)?;
+            if x.len() != __gne_layout.num_vars {
+                return ::core::result::Result::Err(
+                    ::gne_core::game::GameError::Structure(
+                        ::std::format!(
+                            "a primal vector of {} has {} entries, but {} were given",
+                            "ThreeCars", __gne_layout.num_vars, x.len()
+                        ),
+                    ),
+                );
+            }
+            ::core::result::Result::Ok(ThreeCarsProfile {
+                car1: {
+                    let __gne_p = 0usize;
+                    ThreeCarsCar1Profile {
+                        x: x[__gne_layout.g0_v0[__gne_p].0],
+                        v: x[__gne_layout.g0_v1[__gne_p].0],
+                    }
+                },
+                car2: {
+                    let __gne_p = 0usize;
+                    ThreeCarsCar2Profile {
+                        x: x[__gne_layout.g1_v0[__gne_p].0],
+                        v: x[__gne_layout.g1_v1[__gne_p].0],
+                    }
+                },
+                car3: {
+                    let __gne_p = 0usize;
+                    ThreeCarsCar3Profile {
+                        x: x[__gne_layout.g2_v0[__gne_p].0],
+                        v: x[__gne_layout.g2_v1[__gne_p].0],
+                    }
+                },
+            })
+        }
+        /// Writes a profile into a primal vector: the inverse of
+        /// [`Self::profile`] (useful for initial guesses).
+        ///
+        /// # Errors
+        /// `GameError::Structure` if a staged variable has the wrong
+        /// number of stages, and the errors of `structure()`.
+        pub fn primal(
+            &self,
+            profile: &ThreeCarsProfile,
+        ) -> ::core::result::Result<::std::vec::Vec<f64>, ::gne_core::game::GameError> {
+            let __gne_layout = __gne_layout(self)?;
+            let mut x = ::std::vec![0.0; __gne_layout.num_vars];
+            {
+                let __gne_p = 0usize;
+                let __gne_player = &profile.car1;
+                x[__gne_layout.g0_v0[__gne_p].0] = __gne_player.x;
+                x[__gne_layout.g0_v1[__gne_p].0] = __gne_player.v;
+            }
+            {
+                let __gne_p = 0usize;
+                let __gne_player = &profile.car2;
+                x[__gne_layout.g1_v0[__gne_p].0] = __gne_player.x;
+                x[__gne_layout.g1_v1[__gne_p].0] = __gne_player.v;
+            }
+            {
+                let __gne_p = 0usize;
+                let __gne_player = &profile.car3;
+                x[__gne_layout.g2_v0[__gne_p].0] = __gne_player.x;
+                x[__gne_layout.g2_v1[__gne_p].0] = __gne_player.v;
+            }
+            ::core::result::Result::Ok(x)
+        }
+    }
+};
