@@ -356,8 +356,10 @@ const _: () = {
         for i in 0..2usize {
             let __gne_first = __gne_off;
             let __gne_s0: usize = 0;
-            let __gne_s1: usize = (__gne_game.horizon)
-                .checked_add(1)
+            let __gne_s1: usize = ::core::primitive::usize::checked_add(
+                    __gne_game.horizon,
+                    1,
+                )
                 .ok_or_else(|| ::gne_core::game::GameError::Structure(
                     ::std::string::String::from("a stage range overflows usize"),
                 ))?;

@@ -6,6 +6,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod check;
+pub mod features;
 pub mod harker;
 pub mod lifting;
 pub mod racing;

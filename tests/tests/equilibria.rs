@@ -11,6 +11,7 @@ use gne_core::game::{
 };
 use gne_core::mcp::Mcp;
 use gne_tests::check::{Points, check_kkt};
+use gne_tests::features::Features;
 use gne_tests::harker::Harker;
 use gne_tests::lifting::Lifting;
 use gne_tests::racing::{Racing, Track};
@@ -167,6 +168,18 @@ fn assembled_kkt_matches_costs_constraints_and_finite_differences() {
         check_kkt(&g, &w, &random_z(&g, &w, &mut pts, -0.9, 0.9), 1e-6),
         3 + 2
     );
+
+    let g = Features {
+        n: 2,
+        m: 1,
+        lim: [2.0, 0.5, 1.5],
+        target: 0.3,
+        offset: 0,
+    };
+    let s = g.structure().unwrap();
+    let w = SharedWeights::per_player(&s, &[1.0, 4.0]).unwrap();
+    let n = check_kkt(&g, &w, &random_z(&g, &w, &mut pts, -0.4, 0.4), 1e-6);
+    assert_eq!(n, s.num_vars() + 2 + 2 * 2 + 1);
 
     let g = Unicycles {
         horizon: 3,

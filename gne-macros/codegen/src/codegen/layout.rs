@@ -52,7 +52,7 @@ pub fn layout(game: &Game) -> TokenStream {
                 Some(r) => {
                     let (start, end) = (&r.start.tokens, &r.end.tokens);
                     let end = if r.inclusive {
-                        quote!((#end).checked_add(1).ok_or_else(|| ::gne_core::game::GameError::Structure(
+                        quote!(::core::primitive::usize::checked_add(#end, 1).ok_or_else(|| ::gne_core::game::GameError::Structure(
                             ::std::string::String::from("a stage range overflows usize")))?)
                     } else {
                         quote!(#end)
