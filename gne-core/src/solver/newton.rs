@@ -57,6 +57,8 @@ struct Workspace {
     beta: Vec<f64>,
     gradient: Vec<f64>,
     direction: Vec<f64>,
+    /// The Newton direction while the gradient direction is tried.
+    newton_direction: Vec<f64>,
     z_trial: Vec<f64>,
     f_trial: Vec<f64>,
     phi_trial: Vec<f64>,
@@ -76,6 +78,7 @@ impl Workspace {
             beta: vec![0.0; n],
             gradient: vec![0.0; n],
             direction: vec![0.0; n],
+            newton_direction: vec![0.0; n],
             z_trial: vec![0.0; n],
             f_trial: vec![0.0; n],
             phi_trial: vec![0.0; n],
@@ -317,19 +320,25 @@ impl Solver {
             };
 
             let try_jacobian_first = last_step_full_newton && step_kind == StepKind::Newton;
+            let first_min_step = if step_kind == StepKind::Newton {
+                settings.newton_min_step_length
+            } else {
+                settings.min_step_length
+            };
             let mut outcome = line_search(
                 problem,
                 ncp,
                 &settings,
                 w,
-                reference,
-                merit,
+                (reference, merit),
+                first_min_step,
                 try_jacobian_first,
                 &mut counts,
             );
             if matches!(outcome, LineSearch::Failed { .. }) && step_kind == StepKind::Newton {
-                step_kind = StepKind::Gradient;
-                used_mu = 0.0;
+                // A Newton step that only works when very short is a poor
+                // direction (often near a kink of the merit): try the gradient.
+                std::mem::swap(&mut w.direction, &mut w.newton_direction);
                 for (d, &g) in w.direction.iter_mut().zip(&w.gradient) {
                     *d = -g;
                 }
@@ -338,11 +347,30 @@ impl Solver {
                     ncp,
                     &settings,
                     w,
-                    reference,
-                    merit,
+                    (reference, merit),
+                    settings.min_step_length,
                     false,
                     &mut counts,
                 );
+                if matches!(outcome, LineSearch::Failed { .. })
+                    && settings.min_step_length < settings.newton_min_step_length
+                {
+                    // Last resort: the Newton direction down to the smallest step.
+                    std::mem::swap(&mut w.direction, &mut w.newton_direction);
+                    outcome = line_search(
+                        problem,
+                        ncp,
+                        &settings,
+                        w,
+                        (reference, merit),
+                        settings.min_step_length,
+                        false,
+                        &mut counts,
+                    );
+                } else {
+                    step_kind = StepKind::Gradient;
+                    used_mu = 0.0;
+                }
             }
             let (step, trials, jacobian_done) = match outcome {
                 LineSearch::Accepted {
@@ -464,8 +492,8 @@ fn line_search<P: Mcp + ?Sized>(
     ncp: NcpFunction,
     settings: &SolverSettings,
     w: &mut Workspace,
-    reference: f64,
-    merit: f64,
+    (reference, merit): (f64, f64),
+    min_step: f64,
     jacobian_first: bool,
     counts: &mut Counts,
 ) -> LineSearch {
@@ -512,7 +540,7 @@ fn line_search<P: Mcp + ?Sized>(
         } else {
             step *= settings.backtrack_min;
         }
-        if step < settings.min_step_length {
+        if step < min_step {
             break;
         }
     }

@@ -73,9 +73,16 @@ pub struct SolverSettings {
     /// Largest shrink factor of a rejected step, in `[backtrack_min, 1)`.
     /// Default `0.5`.
     pub backtrack_max: f64,
-    /// Give up the line search (and try the gradient direction, then stop with
-    /// [`SolveStatus::LineSearchFailed`](super::SolveStatus::LineSearchFailed))
-    /// below this step length. Default `1e-12`.
+    /// Give up a line search along the Newton direction below this step
+    /// length and try the gradient direction instead (a Newton step that is
+    /// only acceptable when tiny made the method stall on the racing game).
+    /// Default `1e-4`.
+    pub newton_min_step_length: f64,
+    /// Give up a line search along the gradient direction below this step
+    /// length; then the Newton direction is searched down to this length too,
+    /// and if that fails the solve stops with
+    /// [`SolveStatus::LineSearchFailed`](super::SolveStatus::LineSearchFailed).
+    /// Default `1e-12`.
     pub min_step_length: f64,
     /// Maximum merit evaluations per line search. Default `40`.
     pub max_line_search_steps: usize,
@@ -125,6 +132,7 @@ impl Default for SolverSettings {
             armijo_sigma: 1e-4,
             backtrack_min: 0.5,
             backtrack_max: 0.5,
+            newton_min_step_length: 1e-4,
             min_step_length: 1e-12,
             max_line_search_steps: 40,
             nonmonotone_memory: 5,
@@ -168,6 +176,15 @@ impl SolverSettings {
         }
         if !(self.min_step_length > 0.0 && self.min_step_length < 1.0) {
             return bad("min_step_length", self.min_step_length, "in (0, 1)");
+        }
+        if !(self.newton_min_step_length >= self.min_step_length
+            && self.newton_min_step_length < 1.0)
+        {
+            return bad(
+                "newton_min_step_length",
+                self.newton_min_step_length,
+                "in [min_step_length, 1)",
+            );
         }
         if self.max_line_search_steps == 0 {
             return bad("max_line_search_steps", 0.0, "at least 1");
