@@ -872,12 +872,18 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
     }
 
     /// The player-index values of the own player, if in a player's block.
-    fn own_values(&self) -> Option<PlayerValues> {
+    fn own_values(&mut self) -> Option<PlayerValues> {
         let g = &self.scope.names.groups[self.scope.group?];
         match &g.index {
             None => Some(PlayerValues::Const(0)),
             Some((i, _)) => {
-                let envs = self.scope.envs().ok()?;
+                let envs = match self.scope.envs() {
+                    Ok(envs) => envs,
+                    Err(msg) => {
+                        self.errors.at_span(proc_macro2::Span::call_site(), msg);
+                        return None;
+                    }
+                };
                 Some(normalize(
                     envs.iter().map(|env| env[&i.to_string()]).collect(),
                 ))

@@ -445,6 +445,11 @@ impl Walker<'_, '_> {
                                 l.var
                             ),
                         );
+                    } else if l.var.to_string().starts_with("__gne") {
+                        self.errors.at(
+                            &l.var,
+                            "names starting with `__gne` are reserved for generated code",
+                        );
                     }
                     let start = scope.int_expr(&l.range.start, self.errors);
                     let end = scope.int_expr(&l.range.end, self.errors);
@@ -479,7 +484,8 @@ impl Walker<'_, '_> {
                 return;
             }
         };
-        let scope = Scope::new(self.names, self.group, self.section, loops.to_vec());
+        let mut scope = Scope::new(self.names, self.group, self.section, loops.to_vec());
+        scope.restrict_envs_to(&rel.sides.iter().collect::<Vec<_>>());
         let before = self.errors.count();
         let site = Site {
             group: self.group,

@@ -74,6 +74,9 @@ pub struct Scope<'a, 'g> {
     /// Enclosing loops, outermost first.
     pub loops: Vec<LoopIr>,
     envs: OnceCell<Result<Vec<Env>, String>>,
+    /// Names read by the statement's player indices: only the loops over
+    /// these (and the loops their ranges depend on) are enumerated.
+    index_names: Option<std::collections::HashSet<String>>,
 }
 
 impl<'a, 'g> Scope<'a, 'g> {
@@ -90,6 +93,7 @@ impl<'a, 'g> Scope<'a, 'g> {
             section,
             loops,
             envs: OnceCell::new(),
+            index_names: None,
         }
     }
 
@@ -143,6 +147,16 @@ impl<'a, 'g> Scope<'a, 'g> {
             .collect()
     }
 
+    /// Restricts the enumerated loops to those that the player indices of
+    /// `exprs` read (directly or through other loops' ranges).
+    pub fn restrict_envs_to(&mut self, exprs: &[&Expr]) {
+        let mut names = std::collections::HashSet::new();
+        for e in exprs {
+            collect_index_names(self, e, &mut names);
+        }
+        self.index_names = Some(names);
+    }
+
     /// The compile-time environments of this statement (computed once).
     pub fn envs(&self) -> Result<&Vec<Env>, String> {
         self.envs
@@ -158,7 +172,11 @@ impl<'a, 'g> Scope<'a, 'g> {
                 .map(|v| Env::from([(i.to_string(), v)]))
                 .collect();
         }
-        for l in &self.loops {
+        let needed = self.needed_loops();
+        for (n, l) in self.loops.iter().enumerate() {
+            if !needed[n] {
+                continue;
+            }
             let mut next = Vec::new();
             let mut constant = true;
             for env in &envs {
@@ -186,6 +204,60 @@ impl<'a, 'g> Scope<'a, 'g> {
         }
         Ok(envs)
     }
+}
+
+impl Scope<'_, '_> {
+    /// Which loops must be enumerated.
+    fn needed_loops(&self) -> Vec<bool> {
+        let Some(names) = &self.index_names else {
+            return vec![true; self.loops.len()];
+        };
+        let mut names = names.clone();
+        let mut needed = vec![false; self.loops.len()];
+        for (n, l) in self.loops.iter().enumerate().rev() {
+            if names.contains(&l.var.to_string()) {
+                needed[n] = true;
+                let mut more = std::collections::HashSet::new();
+                idents(&l.start.expr, &mut more);
+                idents(&l.end.expr, &mut more);
+                names.extend(more);
+            }
+        }
+        needed
+    }
+}
+
+/// The names read inside player indices (`car[..]`) of `e`.
+fn collect_index_names(scope: &Scope, e: &Expr, out: &mut std::collections::HashSet<String>) {
+    struct Visit<'s, 'a, 'g, 'o> {
+        scope: &'s Scope<'a, 'g>,
+        out: &'o mut std::collections::HashSet<String>,
+    }
+    impl<'ast> syn::visit::Visit<'ast> for Visit<'_, '_, '_, '_> {
+        fn visit_expr_index(&mut self, ix: &'ast syn::ExprIndex) {
+            if let Expr::Path(p) = &*ix.expr
+                && let Some(id) = p.path.get_ident()
+                && let Resolved::Player(_) = self.scope.resolve(id)
+            {
+                idents(&ix.index, self.out);
+            }
+            syn::visit::visit_expr_index(self, ix);
+        }
+    }
+    syn::visit::Visit::visit_expr(&mut Visit { scope, out }, e);
+}
+
+/// Every single-identifier path in `e`.
+fn idents(e: &Expr, out: &mut std::collections::HashSet<String>) {
+    struct Visit<'o>(&'o mut std::collections::HashSet<String>);
+    impl<'ast> syn::visit::Visit<'ast> for Visit<'_> {
+        fn visit_expr_path(&mut self, p: &'ast syn::ExprPath) {
+            if let Some(id) = p.path.get_ident() {
+                self.0.insert(id.to_string());
+            }
+        }
+    }
+    syn::visit::Visit::visit_expr(&mut Visit(out), e);
 }
 
 /// Why an integer expression has no compile-time value.
