@@ -103,6 +103,45 @@ pub fn zero_input_rollout(
     x
 }
 
+/// The primal point of a lane-keeping rollout: each car follows the lane at
+/// lateral offset `targets[car]` with the proportional steering law of
+/// [`crate::sim::LaneKeeping`] at constant speed, integrated with the game's
+/// model. Used as a start that puts a chosen car on the inside of a turn, so
+/// that a solver finds the equilibria of both topologies.
+pub fn lane_rollout(
+    model: &RacingModel<'_>,
+    blocks: &[VariableBlock],
+    num_vars: usize,
+    targets: [f64; 2],
+) -> Vec<f64> {
+    use crate::sim::{CarController, LaneKeeping};
+    let mut x = vec![0.0; num_vars];
+    let mut states = model.init;
+    let mut drivers = [0, 1].map(|car| {
+        let mut d = LaneKeeping::new(model.track, targets[car], 0.0).for_car(car);
+        d.v_max = model.v_max[car];
+        d
+    });
+    for car in 0..2 {
+        write_stage(&mut x, car_blocks(blocks, car).0, 0, &states[car]);
+    }
+    for k in 0..model.horizon {
+        let joint = states;
+        for (car, driver) in drivers.iter_mut().enumerate() {
+            let (xb, ub) = car_blocks(blocks, car);
+            let step = driver.control(k, &joint).map_or([0.0, 0.0], |s| s.input);
+            let u = [
+                step[0],
+                step[1].clamp(-super::game::STEER_LIMIT, super::game::STEER_LIMIT),
+            ];
+            states[car] = model.step(car, &joint[car], &u);
+            write_stage(&mut x, ub, k, &u);
+            write_stage(&mut x, xb, k + 1, &states[car]);
+        }
+    }
+    x
+}
+
 /// Shifts a primal plan `x` by one stage in place, for a model whose
 /// initial states are the new ones: states and inputs move one stage
 /// earlier, the last input repeats, the last state is propagated with the

@@ -11,7 +11,7 @@ use gne_core::game::{
 };
 
 use super::game::{DEFAULT_HORIZON, RacingGame};
-use super::plan::zero_input_rollout;
+use super::plan::{lane_rollout, zero_input_rollout};
 use crate::bicycle::initial_state;
 use crate::track::Track;
 
@@ -197,12 +197,23 @@ fn trajectories(solution: &GameSolution, horizon: usize) -> PlannedTrajectories 
     }
 }
 
-/// The branch of an equilibrium: which car ends on the left (on the curve,
-/// a left turn, that is the inside). Car 2 left of car 1 at the last stage:
-/// `car2_inside` on the curve, `car2_left` on the straight.
+/// The branch of an equilibrium: which car is on the left (on the curve, a
+/// left turn, that is the inside) at the stage where the cars are closest,
+/// i.e. where one passes or blocks the other. Car 2 on the left there is
+/// `car2_inside` on the curve and `car2_left` on the straight.
 pub fn branch_label(track: SweepTrack, trajectories: &PlannedTrajectories) -> String {
-    let last = |c: usize| trajectories.lateral[c].last().copied().unwrap_or(0.0);
-    let car2_left = last(1) > last(0);
+    let [p1, p2] = &trajectories.positions;
+    let distance = |k: usize| (p1[k][0] - p2[k][0]).hypot(p1[k][1] - p2[k][1]);
+    let closest = (0..p1.len().min(p2.len()))
+        .min_by(|&a, &b| distance(a).total_cmp(&distance(b)))
+        .unwrap_or(0);
+    let e_y = |car: usize| {
+        trajectories.lateral[car]
+            .get(closest)
+            .copied()
+            .unwrap_or(0.0)
+    };
+    let car2_left = e_y(1) > e_y(0);
     match (track, car2_left) {
         (SweepTrack::Curve, true) => "car2_inside".into(),
         (SweepTrack::Curve, false) => "car1_inside".into(),
@@ -212,9 +223,10 @@ pub fn branch_label(track: SweepTrack, trajectories: &PlannedTrajectories) -> St
 }
 
 /// Runs the sweep: continuation forward and backward over the `alpha`
-/// grid from the zero-input rollout, then every `alpha` from the
-/// zero-input rollout (cold), each converged point certified with the
-/// rollout as an extra best-response start.
+/// grid from each of three seeds (the zero-input rollout and two
+/// lane-keeping rollouts that put one or the other car on the left), then
+/// every `alpha` from the zero-input rollout (cold); each converged point is
+/// certified with the zero-input rollout as an extra best-response start.
 ///
 /// # Errors
 /// [`GameError`] for an invalid configuration.
@@ -224,11 +236,26 @@ pub fn run_sweep(config: &SweepConfig) -> Result<SweepReport, GameError> {
     let init = qualitative_initial_states(&track);
     let mut solver = GameSolver::new(RacingGame::new(track, init, config.v_max, config.horizon));
     let structure = solver.structure()?.clone();
-    let rollout = zero_input_rollout(
-        &solver.game().model(),
-        &structure.blocks,
-        structure.num_vars(),
-    );
+    let model = solver.game().model();
+    let rollout = zero_input_rollout(&model, &structure.blocks, structure.num_vars());
+    // Seeds of the continuation: the zero-input rollout, and lane-keeping
+    // rollouts that put each car on the left (the inside of the curve).
+    let offset = 0.6 * model.half_width;
+    let seeds = [
+        rollout.clone(),
+        lane_rollout(
+            &model,
+            &structure.blocks,
+            structure.num_vars(),
+            [-offset, offset],
+        ),
+        lane_rollout(
+            &model,
+            &structure.blocks,
+            structure.num_vars(),
+            [offset, -offset],
+        ),
+    ];
     let weights: Vec<SharedWeights> = alphas
         .iter()
         .map(|&a| SharedWeights::per_player(&structure, &[1.0, a]))
@@ -239,12 +266,16 @@ pub fn run_sweep(config: &SweepConfig) -> Result<SweepReport, GameError> {
         cold_starts: false,
         certificate: None,
     };
-    let continuation = sweep(&mut solver, &weights, Start::Primal(&rollout), &settings)?;
-    let mut solved: Vec<(SweepPass, f64, GameSolution)> = continuation
-        .points
-        .into_iter()
-        .map(|p| (p.pass, alphas[p.index], p.solution))
-        .collect();
+    let mut solved: Vec<(SweepPass, f64, GameSolution)> = Vec::new();
+    for seed in &seeds {
+        let continuation = sweep(&mut solver, &weights, Start::Primal(seed), &settings)?;
+        solved.extend(
+            continuation
+                .points
+                .into_iter()
+                .map(|p| (p.pass, alphas[p.index], p.solution)),
+        );
+    }
     for (w, &alpha) in weights.iter().zip(&alphas) {
         solved.push((
             SweepPass::Cold,
@@ -299,4 +330,136 @@ pub fn run_sweep(config: &SweepConfig) -> Result<SweepReport, GameError> {
 fn traj_s(solution: &GameSolution, car: usize, horizon: usize) -> f64 {
     let b = block(&solution.blocks, car, "x");
     b.index(horizon, 2).map_or(f64::NAN, |i| solution.x[i])
+}
+
+/// Figures of a sweep, like the paper's figures 2 and 3.
+impl SweepReport {
+    /// One certified point per distinct `(alpha, branch)`, continuation
+    /// passes first: the equilibria the figures show.
+    pub fn equilibria(&self) -> Vec<&SweepPointReport> {
+        let mut out: Vec<&SweepPointReport> = Vec::new();
+        for p in self.points.iter().filter(|p| p.certified) {
+            if !out
+                .iter()
+                .any(|q| q.alpha == p.alpha && q.branch == p.branch)
+            {
+                out.push(p);
+            }
+        }
+        out
+    }
+
+    /// About `count` equilibria spread over the `alpha` range (every branch
+    /// represented), for the trajectory and profile figures.
+    fn representatives(&self, count: usize) -> Vec<&SweepPointReport> {
+        let all = self.equilibria();
+        let mut alphas: Vec<f64> = all.iter().map(|p| p.alpha).collect();
+        alphas.sort_by(f64::total_cmp);
+        alphas.dedup();
+        let step = (alphas.len() / count.max(1)).max(1);
+        let mut picked: Vec<f64> = alphas.iter().step_by(step).copied().collect();
+        if let Some(&last) = alphas.last()
+            && !picked.contains(&last)
+        {
+            picked.push(last);
+        }
+        all.into_iter()
+            .filter(|p| picked.contains(&p.alpha))
+            .collect()
+    }
+
+    fn track(&self) -> Track {
+        self.config.track.track()
+    }
+
+    /// Both cars' planned paths on the track, one colour per `alpha`.
+    pub fn trajectory_figure(&self) -> crate::plot::TrajectoryFigure {
+        use crate::plot::{TrackOutline, TrajectoryFigure, TrajectoryLine};
+        let track = self.track();
+        let reps = self.representatives(6);
+        let s_max = reps.iter().flat_map(|p| p.s_final).fold(1.0, f64::max);
+        TrajectoryFigure {
+            title: format!(
+                "{:?} track: equilibria for several alpha",
+                self.config.track
+            ),
+            outline: TrackOutline::from_track(&track, 0.0, s_max + 0.5, 200),
+            trajectories: reps
+                .iter()
+                .flat_map(|p| {
+                    (0..2).map(move |car| TrajectoryLine {
+                        alpha: p.alpha,
+                        car,
+                        points: p.trajectories.positions[car].clone(),
+                    })
+                })
+                .collect(),
+        }
+    }
+
+    /// Both costs against `alpha`, by branch, the normalized solution marked.
+    pub fn cost_figure(&self) -> crate::plot::CostFigure {
+        use crate::plot::{CostFigure, CostPoint};
+        let branches = self.branches();
+        let eq = self.equilibria();
+        CostFigure {
+            title: format!("{:?} track", self.config.track),
+            points: eq
+                .iter()
+                .map(|p| CostPoint {
+                    alpha: p.alpha,
+                    costs: p.cost,
+                    branch: branches.iter().position(|b| *b == p.branch).unwrap_or(0),
+                })
+                .collect(),
+            normalized: eq
+                .iter()
+                .find(|p| (p.alpha - 1.0).abs() < 1e-12)
+                .map(|p| p.cost),
+        }
+    }
+
+    /// Speed and steering over the horizon for several `alpha`.
+    pub fn profile_figure(&self) -> crate::plot::ProfileFigure {
+        use crate::plot::{HorizonProfile, ProfileFigure};
+        ProfileFigure {
+            title: format!("{:?} track", self.config.track),
+            dt: super::game::DT,
+            profiles: self
+                .representatives(6)
+                .iter()
+                .flat_map(|p| {
+                    (0..2).map(move |car| HorizonProfile {
+                        alpha: p.alpha,
+                        car,
+                        speed: p.trajectories.speed[car].clone(),
+                        steering: p.trajectories.steering[car].clone(),
+                    })
+                })
+                .collect(),
+        }
+    }
+
+    /// Writes the three figures as `{stem}.svg`, `{stem}-costs.svg` and
+    /// `{stem}-profiles.svg` next to `path` (whose extension is replaced).
+    ///
+    /// # Errors
+    /// [`crate::plot::PlotError`] if a figure cannot be drawn or written.
+    pub fn write_figures(
+        &self,
+        path: &std::path::Path,
+    ) -> Result<Vec<std::path::PathBuf>, crate::plot::PlotError> {
+        use crate::plot::Figure;
+        let stem = path.with_extension("");
+        let name = |suffix: &str| {
+            let mut p = stem.clone().into_os_string();
+            p.push(suffix);
+            std::path::PathBuf::from(p)
+        };
+        let paths = [name(".svg"), name("-costs.svg"), name("-profiles.svg")];
+        self.trajectory_figure().write_svg(&paths[0])?;
+        self.cost_figure().write_svg(&paths[1])?;
+        self.profile_figure().write_svg(&paths[2])?;
+        Ok(paths.to_vec())
+    }
 }

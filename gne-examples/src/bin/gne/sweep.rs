@@ -42,6 +42,11 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         ..SweepConfig::paper(args.track)
     };
     let report = run_sweep(&config)?;
+    if let Some(path) = &args.plot {
+        for written in report.write_figures(path)? {
+            eprintln!("wrote {}", written.display());
+        }
+    }
     emit(args.json, &report, || {
         let mut out = format!(
             "{:?} track, {} alphas in [{}, {}], N = {}\n{:>9} {:>9} {:>12} {:>6} {:>9} {:>9} {:>8} {:>8} {:>5} {:>8}\n",

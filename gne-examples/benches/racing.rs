@@ -1,0 +1,86 @@
+//! Speed of the racing game's solve: the spec's benchmark instance (straight
+//! track, alpha = 1, the qualitative examples' initial states, v_max 2.85
+//! for car 1 and 3.0 for car 2), cold from the zero-input rollout and warm
+//! from the previous period's solution shifted by one stage, and cold over
+//! horizons 10 to 80.
+//!
+//! `cargo bench -p gne-examples --bench racing`
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use gne_core::game::{GameSolver, SharedWeights, Start};
+use gne_examples::bicycle::simulate;
+use gne_examples::racing::RacingGame;
+use gne_examples::racing::plan::{shifted_start, zero_input_rollout};
+use gne_examples::racing::sweep::qualitative_initial_states;
+use gne_examples::track::Track;
+
+const V_MAX: [f64; 2] = [2.85, 3.0];
+
+/// The benchmark instance's solver, weights and cold start at horizon `n`.
+fn instance(n: usize) -> (GameSolver<RacingGame>, SharedWeights, Vec<f64>) {
+    let track = Track::straight();
+    let init = qualitative_initial_states(&track);
+    let mut solver = GameSolver::new(RacingGame::new(track, init, V_MAX, n));
+    let structure = solver.structure().expect("valid game").clone();
+    let weights = SharedWeights::normalized(&structure);
+    let rollout = zero_input_rollout(
+        &solver.game().model(),
+        &structure.blocks,
+        structure.num_vars(),
+    );
+    (solver, weights, rollout)
+}
+
+fn cold(c: &mut Criterion) {
+    let mut group = c.benchmark_group("racing");
+    for n in [10, 20, 40, 80] {
+        let (mut solver, weights, rollout) = instance(n);
+        let check = solver
+            .solve(&weights, Start::Primal(&rollout))
+            .expect("solve");
+        assert!(check.is_solved(), "N = {n}: {:?}", check.report.status);
+        group.bench_function(
+            BenchmarkId::from_parameter(format!("straight_n{n}_cold")),
+            |b| {
+                b.iter(|| {
+                    solver
+                        .solve(&weights, Start::Primal(&rollout))
+                        .expect("solve")
+                })
+            },
+        );
+    }
+    group.finish();
+}
+
+fn warm_shifted(c: &mut Criterion) {
+    let (mut solver, weights, rollout) = instance(10);
+    let first = solver
+        .solve(&weights, Start::Primal(&rollout))
+        .expect("solve");
+    assert!(first.is_solved());
+    // One closed-loop period: both cars apply their first input on the plant.
+    let game = solver.game();
+    let track = game.track.clone();
+    let mut next = game.init;
+    for (car, state) in next.iter_mut().enumerate() {
+        let u = first
+            .blocks
+            .iter()
+            .find(|b| b.player == car && b.name == "u")
+            .and_then(|b| b.index(0, 0))
+            .map(|i| [first.x[i], first.x[i + 1]])
+            .expect("inputs");
+        *state = simulate(&track, *state, u, 0.1, 10);
+    }
+    solver.game_mut().init = next;
+    let start = shifted_start(&solver.game().model(), &first);
+    let check = solver.solve(&weights, Start::Full(&start)).expect("solve");
+    assert!(check.is_solved());
+    c.bench_function("racing/straight_n10_warm_shifted", |b| {
+        b.iter(|| solver.solve(&weights, Start::Full(&start)).expect("solve"))
+    });
+}
+
+criterion_group!(benches, cold, warm_shifted);
+criterion_main!(benches);
