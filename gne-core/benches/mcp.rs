@@ -332,6 +332,16 @@ fn obstacle(c: &mut Criterion) {
         group.bench_function(BenchmarkId::new("solve", n), |b| {
             b.iter(|| black_box(solve_once(&mut solver, &mut problem, &z0)))
         });
+        if n >= 10_000 {
+            let settings = SolverSettings {
+                supernodal_lu: true,
+                ..Default::default()
+            };
+            let mut supernodal = Solver::new(problem.pattern(), settings).unwrap();
+            group.bench_function(BenchmarkId::new("solve_supernodal_lu", n), |b| {
+                b.iter(|| black_box(solve_once(&mut supernodal, &mut problem, &z0)))
+            });
+        }
         let mut one_step = Solver::new(
             problem.pattern(),
             SolverSettings {

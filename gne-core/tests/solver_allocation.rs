@@ -93,3 +93,73 @@ fn allocations_per_solve_do_not_grow_with_iterations() {
         "allocations: {one} for 1 iteration, {all} for {it_all}"
     );
 }
+
+#[test]
+fn large_grid_allocations_do_not_grow_with_iterations() {
+    // A 64 x 64 grid problem with dense factors; by default it still uses the
+    // allocation-free refactorization (faer's supernodal LU, which allocates,
+    // is opt-in with `supernodal_lu`).
+    let m = 64;
+    let n = m * m;
+    let mut entries = Vec::new();
+    for k in 0..n {
+        entries.push((k, k));
+        if k % m > 0 {
+            entries.push((k, k - 1));
+            entries.push((k - 1, k));
+        }
+        if k >= m {
+            entries.push((k, k - m));
+            entries.push((k - m, k));
+        }
+    }
+    let pattern = JacobianPattern::from_entries(n, &entries).unwrap();
+    let p = pattern.clone();
+    let p2 = pattern.clone();
+    let mut problem = ClosureMcp::new(
+        vec![-1.0; n],
+        vec![f64::INFINITY; n],
+        pattern.clone(),
+        move |z: &[f64], f: &mut [f64]| {
+            f.fill(0.05);
+            for (r, c) in p.entries() {
+                f[r] += if r == c {
+                    4.0 + z[c] * z[c] / 3.0
+                } else {
+                    -1.0
+                } * z[c];
+            }
+        },
+        move |z: &[f64], jac: &mut [f64]| {
+            for (k, (r, c)) in p2.entries().enumerate() {
+                jac[k] = if r == c { 4.0 + z[c] * z[c] } else { -1.0 };
+            }
+        },
+    )
+    .unwrap();
+    let mut solver = Solver::new(&pattern, SolverSettings::default()).unwrap();
+    let z0 = vec![0.0; n];
+    let report = solver.solve(&mut problem, &z0).unwrap();
+    assert!(
+        report.is_solved() && report.iterations >= 3,
+        "{:?}",
+        report.status
+    );
+    assert!(
+        report.pivoted_factorizations < report.factorizations,
+        "pivots are reused"
+    );
+    let mut count = |max_iterations: usize| {
+        solver.settings_mut().max_iterations = max_iterations;
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let r = solver.solve(&mut problem, &z0).unwrap();
+        (ALLOCATIONS.load(Ordering::Relaxed) - before, r.iterations)
+    };
+    let (one, _) = count(1);
+    let (all, iterations) = count(100);
+    assert_eq!(iterations, report.iterations);
+    assert_eq!(
+        one, all,
+        "allocations: {one} for 1 iteration, {all} for {iterations}"
+    );
+}

@@ -124,3 +124,108 @@ fn ill_conditioned_matrices_stay_accurate() {
         assert!(residual <= 1e-12, "{shift}: residual {residual}");
     }
 }
+
+#[test]
+fn large_grid_obstacle_problem_with_dense_factors_is_solved() {
+    // 64 x 64 five-point Laplacian (an M-matrix: the LCP has one solution)
+    // pushed onto an obstacle. Its LU factors are dense enough that, when
+    // allowed, the solver switches to faer's supernodal LU. Both paths are
+    // checked by recomputing F and the complementarity conditions here.
+    let m = 64;
+    let n = m * m;
+    let idx = |i: usize, j: usize| i + m * j;
+    let mut entries = Vec::new();
+    for j in 0..m {
+        for i in 0..m {
+            let k = idx(i, j);
+            entries.push((k, k));
+            if i > 0 {
+                entries.push((k, idx(i - 1, j)));
+            }
+            if i + 1 < m {
+                entries.push((k, idx(i + 1, j)));
+            }
+            if j > 0 {
+                entries.push((k, idx(i, j - 1)));
+            }
+            if j + 1 < m {
+                entries.push((k, idx(i, j + 1)));
+            }
+        }
+    }
+    let pattern = JacobianPattern::from_entries(n, &entries).unwrap();
+    let apply = move |z: &[f64], f: &mut [f64]| {
+        for j in 0..m {
+            for i in 0..m {
+                let k = idx(i, j);
+                let mut v = 4.0 * z[k];
+                if i > 0 {
+                    v -= z[k - 1];
+                }
+                if i + 1 < m {
+                    v -= z[k + 1];
+                }
+                if j > 0 {
+                    v -= z[k - m];
+                }
+                if j + 1 < m {
+                    v -= z[k + m];
+                }
+                f[k] = v + 0.05;
+            }
+        }
+    };
+    let lower: Vec<f64> = (0..n)
+        .map(|k| {
+            let (x, y) = (
+                (k % m) as f64 / m as f64 - 0.5,
+                (k / m) as f64 / m as f64 - 0.5,
+            );
+            -2.0 + 4.0 * (x * x + y * y)
+        })
+        .collect();
+    let p = pattern.clone();
+    let mut problem = ClosureMcp::new(
+        lower.clone(),
+        vec![f64::INFINITY; n],
+        pattern.clone(),
+        apply,
+        move |_z: &[f64], jac: &mut [f64]| {
+            for (k, (r, c)) in p.entries().enumerate() {
+                jac[k] = if r == c { 4.0 } else { -1.0 };
+            }
+        },
+    )
+    .unwrap();
+    for supernodal_lu in [true, false] {
+        let settings = SolverSettings {
+            supernodal_lu,
+            ..Default::default()
+        };
+        let mut solver = Solver::new(&pattern, settings).unwrap();
+        let report = solver.solve(&mut problem, &vec![0.0; n]).unwrap();
+        assert!(report.is_solved(), "{:?}", report.status);
+        if supernodal_lu {
+            assert_eq!(
+                report.pivoted_factorizations, report.factorizations,
+                "the supernodal LU pivots at every factorization"
+            );
+        } else {
+            assert!(report.pivoted_factorizations < report.factorizations);
+        }
+        let mut f = vec![0.0; n];
+        apply(&report.z, &mut f);
+        let mut contact = 0;
+        for k in 0..n {
+            let gap = report.z[k] - lower[k];
+            assert!(gap >= -1e-8, "below the obstacle at {k}");
+            assert!(f[k] >= -1e-8, "F < 0 at {k}");
+            assert!(gap.min(f[k]).abs() <= 1e-8, "not complementary at {k}");
+            contact += usize::from(gap.abs() <= 1e-8);
+        }
+        assert!(
+            contact > 0 && contact < n,
+            "partial contact expected, got {contact}"
+        );
+    }
+}

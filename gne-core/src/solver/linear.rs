@@ -2,14 +2,16 @@
 //! form and its sparse LU: symbolic analysis once per pattern, numeric
 //! factorization per iteration in preallocated memory.
 
+use faer::dyn_stack::StackReq;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::perm::PermRef;
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::linalg::lu::simplicial::{
     SimplicialLu, factorize_simplicial_numeric_lu, factorize_simplicial_numeric_lu_scratch,
 };
-use faer::sparse::linalg::lu::{LuSymbolicParams, factorize_symbolic_lu};
+use faer::sparse::linalg::lu::{LuSymbolicParams, NumericLu, SymbolicLu, factorize_symbolic_lu};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
+use faer::{Conj, MatMut, Par};
 
 use super::SolverError;
 use super::refactor::StaticLu;
@@ -39,6 +41,21 @@ pub(crate) enum Factorization {
 /// have become unstable, and the matrix is factorized again with pivoting.
 const REFACTOR_BACKWARD_ERROR: f64 = 1e-10;
 
+/// Above this many multiply-adds per factor nonzero (and this size) the
+/// factors are dense enough that faer's supernodal LU, with dense kernels,
+/// beats the scalar refactorization (measured on the obstacle benchmark:
+/// the ratio is about 4 at n = 100, 13 at n = 1 000 and 38 at n = 10 000,
+/// where the supernodal LU was about 1.7x faster per iteration).
+const SUPERNODAL_RATIO: f64 = 25.0;
+const SUPERNODAL_MIN_DIM: usize = 2000;
+
+/// faer's supernodal LU, pivoting at every factorization.
+struct Supernodal {
+    symbolic: SymbolicLu<usize>,
+    numeric: NumericLu<usize, f64>,
+    memory: MemBuffer,
+}
+
 /// The pattern of `H` (that of `J` plus the diagonal), its values and its LU.
 ///
 /// The fill-reducing column order (COLAMD) is computed once, here. Each
@@ -64,6 +81,8 @@ pub(crate) struct NewtonMatrix {
     pivoting: SimplicialLu<usize, f64>,
     memory: MemBuffer,
     refactor: StaticLu,
+    /// Set once the factors turn out dense (see [`SUPERNODAL_RATIO`]).
+    supernodal: Option<Supernodal>,
     /// Relative pivot tolerance of a refactorization: small, because the
     /// backward-error check catches inaccurate solves; mostly it rejects
     /// pivots that vanished after an active-set change.
@@ -152,6 +171,7 @@ impl NewtonMatrix {
             pivoting: SimplicialLu::new(),
             memory,
             refactor: StaticLu::with_dim(n),
+            supernodal: None,
             pivot_tolerance: 1e-6,
             rhs_copy: vec![0.0; n],
             scratch: vec![0.0; n],
@@ -180,12 +200,19 @@ impl NewtonMatrix {
 
     /// Factorizes the assembled matrix and overwrites `rhs` with the
     /// solution of `(H + mu I) x = rhs`.
+    ///
+    /// With `allow_supernodal`, matrices with dense factors go to faer's
+    /// supernodal LU, which is faster there but allocates inside faer.
     pub(crate) fn factor_and_solve(
         &mut self,
         rhs: &mut [f64],
+        allow_supernodal: bool,
     ) -> Result<Factorization, LinearFailure> {
         if self.n == 0 {
             return Ok(Factorization::Refactored);
+        }
+        if let Some(supernodal) = self.supernodal.as_mut().filter(|_| allow_supernodal) {
+            return supernodal.factor_and_solve(self.structure.as_ref(), &self.values, rhs);
         }
         self.rhs_copy.copy_from_slice(rhs);
         if self.refactor.is_loaded()
@@ -206,6 +233,18 @@ impl NewtonMatrix {
             rhs.copy_from_slice(&self.rhs_copy);
         }
         self.pivot()?;
+        if allow_supernodal
+            && self.n >= SUPERNODAL_MIN_DIM
+            && self.refactor.multiply_adds() as f64
+                > SUPERNODAL_RATIO * self.refactor.factor_nnz() as f64
+        {
+            if self.supernodal.is_none() {
+                self.supernodal = Supernodal::new(self.structure.as_ref());
+            }
+            if let Some(supernodal) = self.supernodal.as_mut() {
+                return supernodal.factor_and_solve(self.structure.as_ref(), &self.values, rhs);
+            }
+        }
         self.refactor.solve(rhs, &mut self.scratch);
         if rhs.iter().all(|x| x.is_finite()) {
             Ok(Factorization::Pivoted)
@@ -267,5 +306,58 @@ impl NewtonMatrix {
             return f64::INFINITY;
         }
         if scale == 0.0 { 0.0 } else { residual / scale }
+    }
+}
+
+impl Supernodal {
+    /// The symbolic analysis for the supernodal LU; `None` if faer fails
+    /// (then the solver keeps the refactorization).
+    fn new(structure: faer::sparse::SymbolicSparseColMatRef<'_, usize>) -> Option<Self> {
+        let params = LuSymbolicParams {
+            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+            ..Default::default()
+        };
+        let symbolic = factorize_symbolic_lu(structure, params).ok()?;
+        let req = StackReq::any_of(&[
+            symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()),
+            symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
+        ]);
+        let memory = MemBuffer::try_new(req).ok()?;
+        Some(Self {
+            symbolic,
+            numeric: NumericLu::new(),
+            memory,
+        })
+    }
+
+    fn factor_and_solve(
+        &mut self,
+        structure: faer::sparse::SymbolicSparseColMatRef<'_, usize>,
+        values: &[f64],
+        rhs: &mut [f64],
+    ) -> Result<Factorization, LinearFailure> {
+        let n = rhs.len();
+        let matrix = SparseColMatRef::new(structure, values);
+        let lu = self
+            .symbolic
+            .factorize_numeric_lu(
+                &mut self.numeric,
+                matrix,
+                Par::Seq,
+                MemStack::new(&mut self.memory),
+                Default::default(),
+            )
+            .map_err(|_| LinearFailure::Singular)?;
+        lu.solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(rhs, n, 1),
+            Par::Seq,
+            MemStack::new(&mut self.memory),
+        );
+        if rhs.iter().all(|x| x.is_finite()) {
+            Ok(Factorization::Pivoted)
+        } else {
+            Err(LinearFailure::NonFinite)
+        }
     }
 }

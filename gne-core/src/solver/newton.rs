@@ -276,7 +276,9 @@ impl Solver {
                     *d = -p;
                 }
                 counts.factorizations += 1;
-                let solved = self.matrix.factor_and_solve(&mut w.direction);
+                let solved = self
+                    .matrix
+                    .factor_and_solve(&mut w.direction, settings.supernodal_lu);
                 if solved == Ok(Factorization::Pivoted) {
                     counts.pivoted += 1;
                 }

@@ -116,6 +116,15 @@ pub struct SolverSettings {
     /// Largest `mu` tried before falling back to the gradient step.
     /// Default `1e2`.
     pub regularization_max: f64,
+    /// Let problems whose LU factors are dense (more than 25 multiply-adds
+    /// per factor nonzero, `n >= 2000`) use faer's supernodal LU instead of
+    /// the allocation-free refactorization with a reused pivot sequence.
+    /// It was 2.2x faster per solve on the 10 000-variable obstacle
+    /// benchmark, but faer 0.24's supernodal factorization allocates inside
+    /// every factorization (about 1 400 allocations at n = 4 096), which the
+    /// project's no-allocation rule for Newton iterations forbids by default.
+    /// Default `false`.
+    pub supernodal_lu: bool,
     /// Keep an [`IterationRecord`](super::IterationRecord) per iteration in
     /// [`SolveReport::log`](super::SolveReport::log). Default `false`.
     pub record_log: bool,
@@ -143,6 +152,7 @@ impl Default for SolverSettings {
             regularization_increase: 100.0,
             regularization_decrease: 0.1,
             regularization_max: 1e2,
+            supernodal_lu: false,
             record_log: false,
         }
     }
