@@ -36,7 +36,7 @@ fn bench(c: &mut Criterion) {
         .map(|v| 0.1 + 0.01 * (v % 17) as f64)
         .collect();
     let mut out = ElementOutput::new(14, 6);
-    let mut local = vec![0.0; 14];
+    let mut local = [0.0; 14];
     c.bench_function("racing_n10_all_elements_hessian", |b| {
         b.iter(|| {
             let mut sum = 0.0;

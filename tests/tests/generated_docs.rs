@@ -41,7 +41,7 @@ fn expansion(source_name: &str, source: &str) -> String {
     );
     let start = source.find("game! {").expect("invocation");
     for line in source[start..].lines() {
-        header.push_str(&format!("// {line}").trim_end().to_string());
+        header.push_str(format!("// {line}").trim_end());
         header.push('\n');
         if line == "}" {
             break;
