@@ -93,9 +93,9 @@ pub enum RacingKey {
 /// The decision variables of player `car[i]` of [`Racing`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct RacingCarProfile {
-    /// `x` over `0..=horizon`: entry `n` is stage `first + n` (the first stage of `0..=horizon`).
+    /// `x`, one entry per stage of `0..=horizon` (entry `n` is stage `n` plus the range's start).
     pub x: ::std::vec::Vec<[f64; 6usize]>,
-    /// `u` over `0..horizon`: entry `n` is stage `first + n` (the first stage of `0..horizon`).
+    /// `u`, one entry per stage of `0..horizon` (entry `n` is stage `n` plus the range's start).
     pub u: ::std::vec::Vec<[f64; 2usize]>,
 }
 /// A primal vector of [`Racing`] read player by player (see `Racing::profile`).

@@ -38,8 +38,8 @@ pub fn profile_types(game: &Game) -> TokenStream {
                 None if var.vector => format!(" `{vname}`: {} components.", var.dim),
                 None => format!(" `{vname}`."),
                 Some(r) => format!(
-                    " `{vname}` over `{}`: entry `n` is stage `first + n` (the first stage of `{}`).",
-                    r.text, r.text
+                    " `{vname}`, one entry per stage of `{}` (entry `n` is stage `n` plus the range's start).",
+                    r.text
                 ),
             };
             quote!(#[doc = #doc] pub #vname: #ty)
