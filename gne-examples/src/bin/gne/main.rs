@@ -4,6 +4,7 @@
 
 mod output;
 mod race;
+mod reproduce;
 mod small;
 mod study;
 mod sweep;
@@ -34,6 +35,8 @@ enum Command {
     Study(study::StudyArgs),
     /// The study over race lengths 2, 4, 6 s and ego alpha 0.05, 0.2, 1, 5.
     StudyGrid(study::GridArgs),
+    /// The whole paper: tables, sweeps, a race and the study, as a report.
+    Reproduce(reproduce::ReproduceArgs),
 }
 
 fn main() -> ExitCode {
@@ -45,6 +48,7 @@ fn main() -> ExitCode {
         Command::Race(args) => race::race(&args),
         Command::Study(args) => study::study(&args),
         Command::StudyGrid(args) => study::grid(&args),
+        Command::Reproduce(args) => reproduce::reproduce(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
