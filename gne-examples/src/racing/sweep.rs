@@ -177,6 +177,13 @@ fn block<'a>(blocks: &'a [VariableBlock], car: usize, name: &str) -> &'a Variabl
         .expect("the racing game declares x and u for every car")
 }
 
+impl PlannedTrajectories {
+    /// Both cars' planned trajectories in a racing game's solution.
+    pub fn of(solution: &GameSolution, horizon: usize) -> Self {
+        trajectories(solution, horizon)
+    }
+}
+
 fn trajectories(solution: &GameSolution, horizon: usize) -> PlannedTrajectories {
     let series = |car: usize, name: &str, stages: std::ops::Range<usize>, j: usize| -> Vec<f64> {
         let b = block(&solution.blocks, car, name);
