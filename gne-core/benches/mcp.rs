@@ -14,7 +14,7 @@ use gne_core::solver::{Solver, SolverSettings};
 /// `F(z) = L z / h^2 + z^3 - f` on an `nx x ny` grid (zero Dirichlet
 /// boundary), `psi <= z`, and also `z <= 1` on every other node (inactive
 /// upper bounds, so both bound types occur).
-pub struct Obstacle {
+struct Obstacle {
     nx: usize,
     ny: usize,
     inv_h2: f64,
@@ -26,7 +26,7 @@ pub struct Obstacle {
 }
 
 impl Obstacle {
-    pub fn new(nx: usize, ny: usize) -> Self {
+    fn new(nx: usize, ny: usize) -> Self {
         let n = nx * ny;
         let h = 1.0 / (nx.max(ny) + 1) as f64;
         let idx = |i: usize, j: usize| i + nx * j;
@@ -134,7 +134,7 @@ impl Mcp for Obstacle {
 /// `F(z) = K z + c .* z^3 + q` with `K` = positive definite Hessian blocks
 /// plus a skew constraint coupling, so the problem is monotone and solvable;
 /// the cubic terms act on the primal variables only.
-pub struct RacingShaped {
+struct RacingShaped {
     n: usize,
     lower: Vec<f64>,
     upper: Vec<f64>,
@@ -146,7 +146,7 @@ pub struct RacingShaped {
 }
 
 impl RacingShaped {
-    pub fn new() -> Self {
+    fn new() -> Self {
         const PLAYERS: usize = 2;
         const N: usize = 10;
         const NX: usize = 6;
@@ -405,8 +405,9 @@ fn racing_shaped(c: &mut Criterion) {
 }
 
 /// What a dense path for tiny problems would replace: one numeric LU and
-/// solve of a dense `n x n` matrix, by faer's sparse LU (symbolic analysis
-/// done once, as in the solver) and by nalgebra's dense LU.
+/// solve of a dense `n x n` matrix, by faer's pivoting sparse LU (symbolic
+/// analysis done once) and by nalgebra's dense LU; and the solver's own cost
+/// per iteration on an LCP with that matrix (which reuses its pivots).
 fn tiny_linear_algebra(c: &mut Criterion) {
     use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
     use faer::sparse::linalg::lu::{NumericLu, factorize_symbolic_lu};
@@ -466,6 +467,40 @@ fn tiny_linear_algebra(c: &mut Criterion) {
                 black_box(x[0])
             })
         });
+        // The whole solver on an LCP with this matrix: one iteration, and the
+        // evaluation-only baseline (max_iterations = 0), so that the LU's
+        // share of an iteration can be compared with the dense LU above.
+        let q: Vec<f64> = (0..n)
+            .map(|i| if i % 2 == 0 { -1.0 } else { 0.5 })
+            .collect();
+        let m = dense.clone();
+        let m2 = dense.clone();
+        let mut lcp = gne_core::mcp::ClosureMcp::new(
+            vec![0.0; n],
+            vec![f64::INFINITY; n],
+            JacobianPattern::dense(n),
+            move |z: &[f64], f: &mut [f64]| {
+                f.copy_from_slice(&q);
+                for j in 0..n {
+                    for i in 0..n {
+                        f[i] += m[(i, j)] * z[j];
+                    }
+                }
+            },
+            move |_z: &[f64], jac: &mut [f64]| jac.copy_from_slice(m2.as_slice()),
+        )
+        .unwrap();
+        let z0 = vec![1.0; n];
+        for (name, max_iterations) in [("solver_one_iteration", 1), ("solver_evaluation_only", 0)] {
+            let settings = SolverSettings {
+                max_iterations,
+                ..Default::default()
+            };
+            let mut solver = Solver::new(&JacobianPattern::dense(n), settings).unwrap();
+            group.bench_function(BenchmarkId::new(name, n), |b| {
+                b.iter(|| black_box(solve_once(&mut solver, &mut lcp, &z0)))
+            });
+        }
     }
     group.finish();
 }

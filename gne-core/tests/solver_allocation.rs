@@ -1,27 +1,39 @@
 //! The solver allocates per solve (the report), never per iteration: the
 //! number of allocations of a solve does not depend on how many iterations
-//! it takes. Counted with a global counting allocator.
+//! it takes. Counted with a global allocator that counts per thread (the
+//! tests run in parallel).
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use gne_core::mcp::{ClosureMcp, JacobianPattern};
 use gne_core::solver::{Solver, SolverSettings};
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count_one() {
+    // `try_with`: the thread-local may already be gone while a thread exits.
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count_one();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count_one();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -80,9 +92,9 @@ fn allocations_per_solve_do_not_grow_with_iterations() {
 
     let count = |solver: &mut Solver, problem: &mut _, z0: &[f64], max_iterations: usize| {
         solver.settings_mut().max_iterations = max_iterations;
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = allocations();
         let report = solver.solve(problem, z0).unwrap();
-        let used = ALLOCATIONS.load(Ordering::Relaxed) - before;
+        let used = allocations() - before;
         (used, report.iterations)
     };
     let (one, it_one) = count(&mut solver, &mut problem, &far, 1);
@@ -151,9 +163,9 @@ fn large_grid_allocations_do_not_grow_with_iterations() {
     );
     let mut count = |max_iterations: usize| {
         solver.settings_mut().max_iterations = max_iterations;
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = allocations();
         let r = solver.solve(&mut problem, &z0).unwrap();
-        (ALLOCATIONS.load(Ordering::Relaxed) - before, r.iterations)
+        (allocations() - before, r.iterations)
     };
     let (one, _) = count(1);
     let (all, iterations) = count(100);

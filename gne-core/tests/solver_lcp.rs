@@ -26,6 +26,8 @@ fn random_dominant_matrix(n: usize, rng: &mut ChaCha8Rng) -> DMatrix<f64> {
     m
 }
 
+// The closures' types can only be named as `impl FnMut`.
+#[allow(clippy::type_complexity)]
 fn affine_mcp(
     m: DMatrix<f64>,
     q: DVector<f64>,

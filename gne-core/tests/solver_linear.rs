@@ -10,6 +10,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 /// Free linear problem `F(z) = A z - b` on the dense pattern.
+// The closures' types can only be named as `impl FnMut`.
+#[allow(clippy::type_complexity)]
 fn linear(
     a: DMatrix<f64>,
     b: DVector<f64>,

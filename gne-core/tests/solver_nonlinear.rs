@@ -39,6 +39,8 @@ fn all_settings() -> Vec<SolverSettings> {
 /// - z2 <= 2: F2 = z2 - 3 + 0.1 z0 (z0 = 1: F2 = z2 - 2.9 < 0 on z2 <= 2), so z2 = 2, F2 = -0.9;
 /// - -1 <= z3 <= 1: F3 = sin(z3) - 0.5 z0, so z3 = pi/6 (interior);
 /// - z4 fixed at 0.7: F4 = z4^2 + z0 (anything).
+// The closures' types can only be named as `impl FnMut`.
+#[allow(clippy::type_complexity)]
 fn every_bound_type() -> ClosureMcp<impl FnMut(&[f64], &mut [f64]), impl FnMut(&[f64], &mut [f64])>
 {
     let entries = [
@@ -122,6 +124,8 @@ fn every_bound_type_reaches_the_hand_derived_solution() {
 /// - -1 <= z4 <= 2: F4 = tanh(z4 - 2) → z4 = 2 (upper), F4 = 0.
 ///
 /// The Jacobian is a P-matrix on the box, so the solution is unique.
+// The closures' types can only be named as `impl FnMut`.
+#[allow(clippy::type_complexity)]
 fn degenerate_problem() -> ClosureMcp<impl FnMut(&[f64], &mut [f64]), impl FnMut(&[f64], &mut [f64])>
 {
     let entries = [

@@ -57,9 +57,9 @@ impl RandomProblem {
                 for &(r, c, v) in &me2.entries {
                     jac[p.position(r, c).unwrap()] += v;
                 }
-                for i in 0..me2.n {
+                for (i, &zi) in z.iter().enumerate() {
                     if let Some(k) = p.position(i, i) {
-                        jac[k] += 3.0 * me2.cubic[i] * z[i] * z[i] + me2.wave[i] * z[i].cos();
+                        jac[k] += 3.0 * me2.cubic[i] * zi * zi + me2.wave[i] * zi.cos();
                     }
                 }
             },

@@ -114,8 +114,7 @@ impl NewtonMatrix {
         col_ptrs.push(0);
         for j in 0..n {
             let mut diagonal_done = false;
-            for k in jp[j]..jp[j + 1] {
-                let i = jr[k];
+            for &i in &jr[jp[j]..jp[j + 1]] {
                 if !diagonal_done && i >= j {
                     if i > j {
                         diagonal[j] = rows.len();

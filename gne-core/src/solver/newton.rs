@@ -500,7 +500,7 @@ fn line_search<P: Mcp + ?Sized>(
     counts: &mut Counts,
 ) -> LineSearch {
     let slope = dot(&w.gradient, &w.direction);
-    if !(slope < 0.0) {
+    if slope.is_nan() || slope >= 0.0 {
         return LineSearch::Failed {
             all_non_finite: false,
         };

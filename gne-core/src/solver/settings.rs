@@ -249,10 +249,10 @@ impl SolverSettings {
                 "finite and >= regularization_initial",
             );
         }
-        if let Some(floor) = self.row_scaling_floor {
-            if !positive(floor) {
-                return bad("row_scaling_floor", floor, "a finite number > 0 (or None)");
-            }
+        if let Some(floor) = self.row_scaling_floor
+            && !positive(floor)
+        {
+            return bad("row_scaling_floor", floor, "a finite number > 0 (or None)");
         }
         let lambda = self.reformulation.lambda();
         if !(lambda > 0.0 && lambda <= 1.0) {
