@@ -1,0 +1,82 @@
+//! The `gne` command: JSON output of the small games against their known
+//! answers, and clean failures on bad input.
+
+use std::process::Command;
+
+fn gne(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_gne"))
+        .args(args)
+        .output()
+        .expect("gne runs")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = gne(args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+#[test]
+fn three_cars_json_matches_the_closed_form() {
+    for alpha in [0.01, 1.0, 100.0] {
+        let v = json(&["three-cars", "--alpha", &alpha.to_string(), "--json"]);
+        assert_eq!(v["status"], "solved");
+        assert_eq!(v["certified"], true);
+        let c = 1.5 - 0.75 / (1.0 + alpha);
+        let x: Vec<f64> = v["x"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        assert!(
+            (x[0] - 1.0).abs() < 1e-8 && (x[1] - c).abs() < 1e-8 && (x[2] - c).abs() < 1e-8,
+            "{x:?}"
+        );
+        assert!((v["sigma"].as_f64().unwrap() - 0.75 / (1.0 + alpha)).abs() < 1e-8);
+    }
+}
+
+#[test]
+fn harker_json_finds_each_solution_from_its_start() {
+    let cases = [
+        ("1", "0,0", [5.0, 9.0]),
+        ("20", "10,5", [10.0, 5.0]),
+        ("20", "0,15", [5.0, 9.0]),
+    ];
+    for (alpha, start, expect) in cases {
+        let v = json(&["harker", "--alpha", alpha, "--start", start, "--json"]);
+        assert_eq!(v["status"], "solved");
+        assert_eq!(v["certified"], true);
+        let x: Vec<f64> = v["x"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        assert!(
+            (x[0] - expect[0]).abs() < 1e-6 && (x[1] - expect[1]).abs() < 1e-6,
+            "{alpha} {start}: {x:?}"
+        );
+    }
+}
+
+#[test]
+fn bad_input_fails_cleanly_with_a_message() {
+    for args in [
+        &["three-cars", "--alpha", "-1"][..],
+        &["three-cars", "--alpha=-1"][..],
+        &["harker", "--start", "1,x"][..],
+        &["sweep", "--alpha-min", "5", "--alpha-max", "1"][..],
+    ] {
+        let out = gne(args);
+        assert!(!out.status.success(), "{args:?} should fail");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert!(!stderr.trim().is_empty(), "{args:?}: no message");
+    }
+}
