@@ -11,25 +11,19 @@ use gne_examples::study::{GridConfig, RunOptions, StudyConfig, StudySummary, run
 
 use crate::output::{CliError, emit};
 
-/// Arguments of `gne study`.
+/// Options shared by `gne study` and `gne study-grid`.
 #[derive(Args)]
-pub struct StudyArgs {
-    /// Paired races per scenario.
+pub struct RunArgs {
+    /// Paired races per scenario (per cell of the grid).
     #[arg(long, default_value_t = 100)]
     races: usize,
     /// Seed of the initial-condition draws.
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// The ego's alpha in scenario B (scenario A plays 1).
-    #[arg(long, default_value_t = 0.05)]
-    ego_alpha: f64,
-    /// Race length (s).
-    #[arg(long, default_value_t = 2.0)]
-    race_seconds: f64,
     /// Worker threads (default: all cores).
     #[arg(long)]
     jobs: Option<usize>,
-    /// Directory for the race log (resumable) and the figure.
+    /// Directory for the race logs (resumable), tables and figures.
     #[arg(long)]
     out: Option<PathBuf>,
     /// Horizon N of both cars' games.
@@ -40,27 +34,24 @@ pub struct StudyArgs {
     json: bool,
 }
 
+/// Arguments of `gne study`.
+#[derive(Args)]
+pub struct StudyArgs {
+    #[command(flatten)]
+    run: RunArgs,
+    /// The ego's alpha in scenario B (scenario A plays 1).
+    #[arg(long, default_value_t = 0.05)]
+    ego_alpha: f64,
+    /// Race length (s).
+    #[arg(long, default_value_t = 2.0)]
+    race_seconds: f64,
+}
+
 /// Arguments of `gne study-grid`.
 #[derive(Args)]
 pub struct GridArgs {
-    /// Paired races per cell.
-    #[arg(long, default_value_t = 100)]
-    races: usize,
-    /// Seed of the initial-condition draws.
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
-    /// Worker threads (default: all cores).
-    #[arg(long)]
-    jobs: Option<usize>,
-    /// Directory for the race logs (resumable), the table and the figure.
-    #[arg(long)]
-    out: Option<PathBuf>,
-    /// Horizon N of both cars' games.
-    #[arg(long, default_value_t = 10)]
-    horizon: usize,
-    /// Print JSON.
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    run: RunArgs,
 }
 
 fn options(jobs: Option<usize>, out: &Option<PathBuf>) -> Result<RunOptions, CliError> {
@@ -118,32 +109,32 @@ pub fn summary_text(s: &StudySummary) -> String {
 }
 
 pub fn study(args: &StudyArgs) -> Result<(), CliError> {
-    let config = study_config(args.races, args.seed, args.ego_alpha, args.race_seconds);
+    let run = &args.run;
+    let config = study_config(run.races, run.seed, args.ego_alpha, args.race_seconds);
     let factory = GameControllers {
-        horizon: args.horizon,
+        horizon: run.horizon,
     };
-    let results = run_study(&config, &factory, &options(args.jobs, &args.out)?)?;
-    if let Some(dir) = &args.out {
+    let results = run_study(&config, &factory, &options(run.jobs, &run.out)?)?;
+    if let Some(dir) = &run.out {
         results
             .monte_carlo_figure(&config)
             .write_svg(&dir.join("study.svg"))?;
-        std::fs::write(
-            dir.join("summary.json"),
-            serde_json::to_string_pretty(&results.summary)?,
-        )?;
+        let summary = serde_json::to_string_pretty(&results.summary)?;
+        std::fs::write(dir.join("summary.json"), summary)?;
     }
-    emit(args.json, &results.summary, || {
+    emit(run.json, &results.summary, || {
         summary_text(&results.summary)
     })
 }
 
 pub fn grid(args: &GridArgs) -> Result<(), CliError> {
-    let grid = GridConfig::paper(args.races, args.seed);
+    let run = &args.run;
+    let grid = GridConfig::paper(run.races, run.seed);
     let factory = GameControllers {
-        horizon: args.horizon,
+        horizon: run.horizon,
     };
-    let table = run_grid(&grid, &factory, &options(args.jobs, &args.out)?)?;
-    if let Some(dir) = &args.out {
+    let table = run_grid(&grid, &factory, &options(run.jobs, &run.out)?)?;
+    if let Some(dir) = &run.out {
         table
             .win_rate_figure()
             .write_svg(&dir.join("study-grid.svg"))?;
@@ -153,5 +144,5 @@ pub fn grid(args: &GridArgs) -> Result<(), CliError> {
             serde_json::to_string_pretty(&table)?,
         )?;
     }
-    emit(args.json, &table, || table.markdown())
+    emit(run.json, &table, || table.markdown())
 }
