@@ -14,9 +14,11 @@ use crate::sim::{CarController, ControlStep, ControllerError, JointState, SolveO
 ///
 /// Each period it shifts its previous plan by one stage (the zero-input
 /// rollout the first time) and solves the exact game from it, with the
-/// shifted multipliers too when the previous plan was an exact equilibrium.
-/// If that fails it solves the relaxed game ([`RelaxedRacingGame`], the
-/// collision constraint as a heavy penalty) and reports
+/// shifted multipliers too when the previous plan was an exact equilibrium;
+/// failing that, from the plan alone and from the zero-input rollout.
+/// If all fail it solves the relaxed game ([`RelaxedRacingGame`], the
+/// collision constraint as a heavy penalty; from the plan, then the
+/// rollout) and reports
 /// [`SolveOutcome::Relaxed`]; if that fails too it keeps the shifted plan and
 /// applies its first input — the next input of its last successful plan,
 /// zero if it never had one — and reports [`SolveOutcome::Failed`].
@@ -86,22 +88,36 @@ impl GameController {
             }
             None => zero_input_rollout(&model, &self.blocks, self.num_vars),
         };
+        let rollout = zero_input_rollout(&model, &self.blocks, self.num_vars);
         let full = self
             .last_exact
             .take()
             .map(|prev| shifted_start(&model, &prev));
-        let start = full.as_deref().map_or(Start::Primal(&warm), Start::Full);
-        let solution = self.exact.solve(&self.weights, start)?;
-        if solution.is_solved() {
-            self.plan = Some(solution.x.clone());
-            self.last_exact = Some(solution);
-            return Ok(SolveOutcome::Solved);
+        // The exact game from the shifted plan (with its multipliers when it
+        // was an equilibrium), then from the plan alone, then from the
+        // zero-input rollout: a Newton method that fails from one start
+        // often converges from another.
+        let mut exact_starts = Vec::with_capacity(3);
+        if let Some(z) = full.as_deref() {
+            exact_starts.push(Start::Full(z));
+        }
+        exact_starts.push(Start::Primal(&warm));
+        exact_starts.push(Start::Primal(&rollout));
+        for start in exact_starts {
+            let solution = self.exact.solve(&self.weights, start)?;
+            if solution.is_solved() {
+                self.plan = Some(solution.x.clone());
+                self.last_exact = Some(solution);
+                return Ok(SolveOutcome::Solved);
+            }
         }
         let normalized = SharedWeights::normalized(self.relaxed.structure()?);
-        let relaxed = self.relaxed.solve(&normalized, Start::Primal(&warm))?;
-        if relaxed.is_solved() {
-            self.plan = Some(relaxed.x);
-            return Ok(SolveOutcome::Relaxed);
+        for start in [&warm, &rollout] {
+            let relaxed = self.relaxed.solve(&normalized, Start::Primal(start))?;
+            if relaxed.is_solved() {
+                self.plan = Some(relaxed.x);
+                return Ok(SolveOutcome::Relaxed);
+            }
         }
         if self.plan.is_some() {
             self.plan = Some(warm);
