@@ -292,16 +292,21 @@ pub fn run_sweep(config: &SweepConfig) -> Result<SweepReport, GameError> {
     }
     let extra = [rollout];
     let mut points = Vec::with_capacity(solved.len());
+    // Passes often reach the same equilibrium; certify each distinct one once.
+    let mut certified: Vec<(f64, Vec<f64>, Option<f64>, bool)> = Vec::new();
     for (pass, alpha, solution) in solved {
-        let cert = if solution.is_solved() {
-            Some(certify_solution(
-                solver.game(),
-                &solution,
-                &certificate,
-                &extra,
-            )?)
-        } else {
-            None
+        let known = certified
+            .iter()
+            .find(|(a, x, _, _)| *a == alpha && same_point(x, &solution.x));
+        let cert = match (solution.is_solved(), known) {
+            (false, _) => None,
+            (true, Some(&(_, _, improvement, ok))) => Some((improvement, ok)),
+            (true, None) => {
+                let c = certify_solution(solver.game(), &solution, &certificate, &extra)?;
+                let entry = (Some(c.max_improvement()), c.certified);
+                certified.push((alpha, solution.x.clone(), entry.0, entry.1));
+                Some(entry)
+            }
         };
         let traj = trajectories(&solution, config.horizon);
         let branch = if solution.is_solved() {
@@ -318,8 +323,8 @@ pub fn run_sweep(config: &SweepConfig) -> Result<SweepReport, GameError> {
             branch,
             pass,
             status: solution.report.status,
-            certified: cert.as_ref().is_some_and(|c| c.certified),
-            max_improvement: cert.as_ref().map(|c| c.max_improvement()),
+            certified: cert.is_some_and(|(_, ok)| ok),
+            max_improvement: cert.and_then(|(improvement, _)| improvement),
             cost: [solution.costs[0], solution.costs[1]],
             s_final,
             sigma: solution.sigma.clone(),
@@ -332,6 +337,14 @@ pub fn run_sweep(config: &SweepConfig) -> Result<SweepReport, GameError> {
         config: config.clone(),
         points,
     })
+}
+
+/// Whether two primal points are the same equilibrium (to solver accuracy).
+fn same_point(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(x, y)| (x - y).abs() <= 1e-6 * (1.0 + x.abs()))
 }
 
 fn traj_s(solution: &GameSolution, car: usize, horizon: usize) -> f64 {
