@@ -88,8 +88,17 @@ impl SweepConfig {
             1 => Ok(vec![self.alpha_min]),
             n => {
                 let (lo, hi) = (self.alpha_min.ln(), self.alpha_max.ln());
+                // Four significant digits: readable labels, exact ends.
+                let round = |a: f64| {
+                    let scale = 10f64.powi(3 - a.log10().floor() as i32);
+                    (a * scale).round() / scale
+                };
                 Ok((0..n)
-                    .map(|k| (lo + (hi - lo) * k as f64 / (n - 1) as f64).exp())
+                    .map(|k| match k {
+                        0 => self.alpha_min,
+                        k if k == n - 1 => self.alpha_max,
+                        k => round((lo + (hi - lo) * k as f64 / (n - 1) as f64).exp()),
+                    })
                     .collect())
             }
         }
