@@ -438,16 +438,17 @@ const _: () = {
         i: usize,
         k: usize,
     }
-    impl ::gne_core::element::ElementFn<14usize, 6usize> for __ElemCarSubjectTo0<'_> {
+    impl ::gne_core::element::SplitElementFn<8usize, 6usize, 6usize>
+    for __ElemCarSubjectTo0<'_> {
         #[inline]
-        fn eval<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
+        fn eval_nonlinear<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
             &self,
-            __gne_v: &[D; 14usize],
+            __gne_v: &[D; 8usize],
         ) -> [D; 6usize] {
             let __gne_game: &Racing = self.__gne_game;
             let i: usize = self.i;
             let k: usize = self.k;
-            let __gne_s0: [D; 6usize] = [
+            let __gne_s1: [D; 6usize] = [
                 __gne_v[0usize],
                 __gne_v[1usize],
                 __gne_v[2usize],
@@ -455,23 +456,21 @@ const _: () = {
                 __gne_v[4usize],
                 __gne_v[5usize],
             ];
-            let __gne_s1: [D; 6usize] = [
-                __gne_v[6usize],
-                __gne_v[7usize],
-                __gne_v[8usize],
-                __gne_v[9usize],
-                __gne_v[10usize],
-                __gne_v[11usize],
-            ];
-            let __gne_s2: [D; 2usize] = [__gne_v[12usize], __gne_v[13usize]];
-            let __gne_lhs: [D; 6] = __gne_s0;
+            let __gne_s2: [D; 2usize] = [__gne_v[6usize], __gne_v[7usize]];
             let __gne_rhs: [D; 6] = rk4_step(
                 &__gne_game.track,
                 &__gne_s1,
                 &__gne_s2,
                 __gne_game.dt,
             );
-            ::core::array::from_fn(|__gne_c| __gne_lhs[__gne_c] - __gne_rhs[__gne_c])
+            ::core::array::from_fn(|__gne_c| -__gne_rhs[__gne_c])
+        }
+        fn linear_coefficients(&self) -> [[f64; 6usize]; 6usize] {
+            ::core::array::from_fn(|__gne_c| {
+                ::core::array::from_fn(|__gne_j| {
+                    if __gne_c == __gne_j { 1.0 } else { 0.0 }
+                })
+            })
         }
     }
     /// `(car[0].x[k][4] - car[1].x[k][4]).powi(2) + (car[0].x[k][5] - car[1].x[k][5]).powi(2) >= d_safe * d_safe`
@@ -733,13 +732,6 @@ const _: () = {
                         let mut __gne_vars = ::std::vec::Vec::with_capacity(14usize);
                         let __gne_b: usize = __gne_stage_base(
                             __gne_layout.g0_v0[i],
-                            (k as isize) + 1,
-                            6usize,
-                            &__gne_what,
-                        )?;
-                        __gne_vars.extend(__gne_b..__gne_b + 6usize);
-                        let __gne_b: usize = __gne_stage_base(
-                            __gne_layout.g0_v0[i],
                             (k as isize),
                             6usize,
                             &__gne_what,
@@ -752,6 +744,13 @@ const _: () = {
                             &__gne_what,
                         )?;
                         __gne_vars.extend(__gne_b..__gne_b + 2usize);
+                        let __gne_b: usize = __gne_stage_base(
+                            __gne_layout.g0_v0[i],
+                            (k as isize) + 1,
+                            6usize,
+                            &__gne_what,
+                        )?;
+                        __gne_vars.extend(__gne_b..__gne_b + 6usize);
                         __gne_elements
                             .push(::gne_core::game::ElementSpec {
                                 kind: ::gne_core::game::ElementKind::Equality {
@@ -849,7 +848,7 @@ const _: () = {
                     )
                 }
                 RacingKey::CarSubjectTo0 { i, k } => {
-                    ::gne_core::element::evaluate(
+                    ::gne_core::element::evaluate_split(
                         &__ElemCarSubjectTo0 {
                             __gne_game: self,
                             i,

@@ -410,16 +410,23 @@ const _: () = {
     struct __ElemCar1SubjectTo0<'a> {
         __gne_game: &'a ThreeCars,
     }
-    impl ::gne_core::element::ElementFn<2usize, 1usize> for __ElemCar1SubjectTo0<'_> {
+    impl ::gne_core::element::SplitElementFn<1usize, 1usize, 1usize>
+    for __ElemCar1SubjectTo0<'_> {
         #[inline]
-        fn eval<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
+        fn eval_nonlinear<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
             &self,
-            __gne_v: &[D; 2usize],
+            __gne_v: &[D; 1usize],
         ) -> [D; 1usize] {
             let __gne_game: &ThreeCars = self.__gne_game;
-            let __gne_s0: D = __gne_v[0usize];
-            let __gne_s1: D = __gne_v[1usize];
-            [__gne_s0 - (__gne_s1 * __gne_game.dt + __gne_game.x0[0])]
+            let __gne_s1: D = __gne_v[0usize];
+            [-(__gne_s1 * __gne_game.dt + __gne_game.x0[0])]
+        }
+        fn linear_coefficients(&self) -> [[f64; 1usize]; 1usize] {
+            ::core::array::from_fn(|__gne_c| {
+                ::core::array::from_fn(|__gne_j| {
+                    if __gne_c == __gne_j { 1.0 } else { 0.0 }
+                })
+            })
         }
     }
     /// `-x + car1.x + v * v / 2.0`
@@ -443,16 +450,23 @@ const _: () = {
     struct __ElemCar2SubjectTo0<'a> {
         __gne_game: &'a ThreeCars,
     }
-    impl ::gne_core::element::ElementFn<2usize, 1usize> for __ElemCar2SubjectTo0<'_> {
+    impl ::gne_core::element::SplitElementFn<1usize, 1usize, 1usize>
+    for __ElemCar2SubjectTo0<'_> {
         #[inline]
-        fn eval<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
+        fn eval_nonlinear<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
             &self,
-            __gne_v: &[D; 2usize],
+            __gne_v: &[D; 1usize],
         ) -> [D; 1usize] {
             let __gne_game: &ThreeCars = self.__gne_game;
-            let __gne_s0: D = __gne_v[0usize];
-            let __gne_s1: D = __gne_v[1usize];
-            [__gne_s0 - (__gne_s1 * __gne_game.dt + __gne_game.x0[1])]
+            let __gne_s1: D = __gne_v[0usize];
+            [-(__gne_s1 * __gne_game.dt + __gne_game.x0[1])]
+        }
+        fn linear_coefficients(&self) -> [[f64; 1usize]; 1usize] {
+            ::core::array::from_fn(|__gne_c| {
+                ::core::array::from_fn(|__gne_j| {
+                    if __gne_c == __gne_j { 1.0 } else { 0.0 }
+                })
+            })
         }
     }
     /// `-car1.x + car2.x + v * v / 2.0`
@@ -476,32 +490,46 @@ const _: () = {
     struct __ElemCar3SubjectTo0<'a> {
         __gne_game: &'a ThreeCars,
     }
-    impl ::gne_core::element::ElementFn<2usize, 1usize> for __ElemCar3SubjectTo0<'_> {
+    impl ::gne_core::element::SplitElementFn<1usize, 1usize, 1usize>
+    for __ElemCar3SubjectTo0<'_> {
         #[inline]
-        fn eval<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
+        fn eval_nonlinear<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
             &self,
-            __gne_v: &[D; 2usize],
+            __gne_v: &[D; 1usize],
         ) -> [D; 1usize] {
             let __gne_game: &ThreeCars = self.__gne_game;
-            let __gne_s0: D = __gne_v[0usize];
-            let __gne_s1: D = __gne_v[1usize];
-            [__gne_s0 - (__gne_s1 * __gne_game.dt + __gne_game.x0[2])]
+            let __gne_s1: D = __gne_v[0usize];
+            [-(__gne_s1 * __gne_game.dt + __gne_game.x0[2])]
+        }
+        fn linear_coefficients(&self) -> [[f64; 1usize]; 1usize] {
+            ::core::array::from_fn(|__gne_c| {
+                ::core::array::from_fn(|__gne_j| {
+                    if __gne_c == __gne_j { 1.0 } else { 0.0 }
+                })
+            })
         }
     }
     /// `car2.x <= car3.x`
     struct __ElemShared0<'a> {
         __gne_game: &'a ThreeCars,
     }
-    impl ::gne_core::element::ElementFn<2usize, 1usize> for __ElemShared0<'_> {
+    impl ::gne_core::element::SplitElementFn<1usize, 1usize, 1usize>
+    for __ElemShared0<'_> {
         #[inline]
-        fn eval<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
+        fn eval_nonlinear<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(
             &self,
-            __gne_v: &[D; 2usize],
+            __gne_v: &[D; 1usize],
         ) -> [D; 1usize] {
             let __gne_game: &ThreeCars = self.__gne_game;
-            let __gne_s0: D = __gne_v[0usize];
-            let __gne_s1: D = __gne_v[1usize];
-            [__gne_s0 - __gne_s1]
+            let __gne_s1: D = __gne_v[0usize];
+            [-__gne_s1]
+        }
+        fn linear_coefficients(&self) -> [[f64; 1usize]; 1usize] {
+            ::core::array::from_fn(|__gne_c| {
+                ::core::array::from_fn(|__gne_j| {
+                    if __gne_c == __gne_j { 1.0 } else { 0.0 }
+                })
+            })
         }
     }
     impl ::gne_core::game::Game for ThreeCars {
@@ -536,8 +564,8 @@ const _: () = {
             {
                 let __gne_what = || ::std::format!("car1.subject_to[0]");
                 let mut __gne_vars = ::std::vec::Vec::with_capacity(2usize);
-                __gne_vars.push(__gne_layout.g0_v0[0usize].0);
                 __gne_vars.push(__gne_layout.g0_v1[0usize].0);
+                __gne_vars.push(__gne_layout.g0_v0[0usize].0);
                 __gne_elements
                     .push(::gne_core::game::ElementSpec {
                         kind: ::gne_core::game::ElementKind::Equality {
@@ -569,8 +597,8 @@ const _: () = {
             {
                 let __gne_what = || ::std::format!("car2.subject_to[0]");
                 let mut __gne_vars = ::std::vec::Vec::with_capacity(2usize);
-                __gne_vars.push(__gne_layout.g1_v0[0usize].0);
                 __gne_vars.push(__gne_layout.g1_v1[0usize].0);
+                __gne_vars.push(__gne_layout.g1_v0[0usize].0);
                 __gne_elements
                     .push(::gne_core::game::ElementSpec {
                         kind: ::gne_core::game::ElementKind::Equality {
@@ -602,8 +630,8 @@ const _: () = {
             {
                 let __gne_what = || ::std::format!("car3.subject_to[0]");
                 let mut __gne_vars = ::std::vec::Vec::with_capacity(2usize);
-                __gne_vars.push(__gne_layout.g2_v0[0usize].0);
                 __gne_vars.push(__gne_layout.g2_v1[0usize].0);
+                __gne_vars.push(__gne_layout.g2_v0[0usize].0);
                 __gne_elements
                     .push(::gne_core::game::ElementSpec {
                         kind: ::gne_core::game::ElementKind::Equality {
@@ -618,8 +646,8 @@ const _: () = {
             {
                 let __gne_what = || ::std::format!("shared[0]");
                 let mut __gne_vars = ::std::vec::Vec::with_capacity(2usize);
-                __gne_vars.push(__gne_layout.g1_v0[0usize].0);
                 __gne_vars.push(__gne_layout.g2_v0[0usize].0);
+                __gne_vars.push(__gne_layout.g1_v0[0usize].0);
                 __gne_elements
                     .push(::gne_core::game::ElementSpec {
                         kind: ::gne_core::game::ElementKind::Shared,
@@ -656,7 +684,7 @@ const _: () = {
                     )
                 }
                 ThreeCarsKey::Car1SubjectTo0 => {
-                    ::gne_core::element::evaluate(
+                    ::gne_core::element::evaluate_split(
                         &__ElemCar1SubjectTo0 {
                             __gne_game: self,
                         },
@@ -676,7 +704,7 @@ const _: () = {
                     )
                 }
                 ThreeCarsKey::Car2SubjectTo0 => {
-                    ::gne_core::element::evaluate(
+                    ::gne_core::element::evaluate_split(
                         &__ElemCar2SubjectTo0 {
                             __gne_game: self,
                         },
@@ -696,7 +724,7 @@ const _: () = {
                     )
                 }
                 ThreeCarsKey::Car3SubjectTo0 => {
-                    ::gne_core::element::evaluate(
+                    ::gne_core::element::evaluate_split(
                         &__ElemCar3SubjectTo0 {
                             __gne_game: self,
                         },
@@ -706,7 +734,7 @@ const _: () = {
                     )
                 }
                 ThreeCarsKey::Shared0 => {
-                    ::gne_core::element::evaluate(
+                    ::gne_core::element::evaluate_split(
                         &__ElemShared0 { __gne_game: self },
                         x_local,
                         order,

@@ -10,5 +10,6 @@ pub mod features;
 pub mod harker;
 pub mod lifting;
 pub mod racing;
+pub mod split;
 pub mod three_cars;
 pub mod unicycles;

@@ -87,9 +87,10 @@ fn dynamics_and_shared_elements_read_the_right_variables() {
         match e.key {
             UnicyclesKey::CarSubjectTo0 { i, k } => {
                 let (p, w) = (block(i, "p"), block(i, "w"));
-                let mut vars: Vec<usize> = (0..3).map(|j| p.index(k + 1, j).unwrap()).collect();
-                vars.extend((0..3).map(|j| p.index(k, j).unwrap()));
+                // `p[k + 1]` enters linearly, so it comes last: [p_k, w_k | p_{k+1}].
+                let mut vars: Vec<usize> = (0..3).map(|j| p.index(k, j).unwrap()).collect();
                 vars.extend((0..2).map(|j| w.index(k, j).unwrap()));
+                vars.extend((0..3).map(|j| p.index(k + 1, j).unwrap()));
                 assert_eq!(e.vars, vars, "{}", e.label);
                 assert_eq!(e.kind, ElementKind::Equality { player: i });
                 assert_eq!(e.label, format!("car[{i}].subject_to[0][k={k}]"));
@@ -138,7 +139,7 @@ fn element_values_match_hand_computed_dynamics_and_costs() {
             .unwrap();
         let expected: Vec<f64> = match e.key {
             UnicyclesKey::CarSubjectTo0 { .. } => {
-                let (next, p, w) = (&v[0..3], &v[3..6], &v[6..8]);
+                let (p, w, next) = (&v[0..3], &v[3..5], &v[5..8]);
                 vec![
                     next[0] - (p[0] + w[0] * p[2].cos() * game.dt),
                     next[1] - (p[1] + w[0] * p[2].sin() * game.dt),
@@ -258,9 +259,10 @@ fn racing_dynamics_is_the_users_rk4_step() {
             let v = pts.vec(14, 0.1, 1.0);
             game.eval_element(&e.key, &v, DerivativeOrder::Value, &mut out)
                 .unwrap();
-            let next: [f64; 6] = std::array::from_fn(|j| v[j]);
-            let x: [f64; 6] = std::array::from_fn(|j| v[6 + j]);
-            let step = rk4_step(&game.track, &x, &[v[12], v[13]], game.dt);
+            // [x_k, u_k | x_{k+1}]: the linear next state comes last.
+            let x: [f64; 6] = std::array::from_fn(|j| v[j]);
+            let next: [f64; 6] = std::array::from_fn(|j| v[8 + j]);
+            let step = rk4_step(&game.track, &x, &[v[6], v[7]], game.dt);
             for j in 0..6 {
                 assert_eq!(out.value(j), next[j] - step[j], "{} output {j}", e.label);
             }

@@ -93,13 +93,14 @@ fn layout_bounds_and_fixed_variables() {
                     [c.offset, x.index(1, 1).unwrap(), x.index(n, 2).unwrap()]
                 );
             }
+            // `x[k + 1][0]` enters linearly: it comes last.
             FeaturesKey::ASubjectTo0 { k } => {
                 assert_eq!(
                     e.vars,
                     [
-                        x.index(k + 1, 0).unwrap(),
                         x.index(k, 0).unwrap(),
-                        st.index(k, 0).unwrap()
+                        st.index(k, 0).unwrap(),
+                        x.index(k + 1, 0).unwrap()
                     ]
                 );
             }
@@ -130,7 +131,7 @@ fn element_values_are_the_statements() {
             FeaturesKey::AMinimize0 { j, .. } => vec![(v[j] - game.target) * (v[j] - game.target)],
             FeaturesKey::AMinimize1 { .. } => vec![v[0] * v[0]],
             FeaturesKey::AMinimize2 => vec![v[0] * v[0] + v[1] * v[2]],
-            FeaturesKey::ASubjectTo0 { .. } => vec![v[0] - (v[1] + v[2])],
+            FeaturesKey::ASubjectTo0 { .. } => vec![v[2] - (v[0] + v[1])],
             // -1 <= s + c <= 1  ->  [-1 - (s + c), (s + c) - 1] <= 0
             FeaturesKey::ASubjectTo3 { .. } => vec![-1.0 - (v[0] + v[1]), (v[0] + v[1]) - 1.0],
             FeaturesKey::Shared1 => vec![v[0] + v[1] - 10.0],

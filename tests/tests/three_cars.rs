@@ -42,7 +42,9 @@ fn structure_is_the_hand_derived_layout() {
     assert!(s.lower.iter().all(|l| *l == f64::NEG_INFINITY));
     assert!(s.upper.iter().all(|u| *u == f64::INFINITY));
     // x1 = 0, v1 = 1, x2 = 2, v2 = 3, x3 = 4, v3 = 5; variables in order of
-    // first appearance in each statement.
+    // first appearance in each statement, except that a bare reference the
+    // other side does not read (`x == ..`, `car2.x <= ..`) enters linearly
+    // and comes last.
     let expected: [(ElementKind, ThreeCarsKey, &[usize], &str); 7] = [
         (
             ElementKind::Cost { player: 0 },
@@ -53,7 +55,7 @@ fn structure_is_the_hand_derived_layout() {
         (
             ElementKind::Equality { player: 0 },
             ThreeCarsKey::Car1SubjectTo0,
-            &[0, 1],
+            &[1, 0],
             "car1.subject_to[0]",
         ),
         (
@@ -65,7 +67,7 @@ fn structure_is_the_hand_derived_layout() {
         (
             ElementKind::Equality { player: 1 },
             ThreeCarsKey::Car2SubjectTo0,
-            &[2, 3],
+            &[3, 2],
             "car2.subject_to[0]",
         ),
         (
@@ -77,13 +79,13 @@ fn structure_is_the_hand_derived_layout() {
         (
             ElementKind::Equality { player: 2 },
             ThreeCarsKey::Car3SubjectTo0,
-            &[4, 5],
+            &[5, 4],
             "car3.subject_to[0]",
         ),
         (
             ElementKind::Shared,
             ThreeCarsKey::Shared0,
-            &[2, 4],
+            &[4, 2],
             "shared[0]",
         ),
     ];
@@ -112,12 +114,12 @@ fn elements_match_the_hand_derived_costs_and_constraints() {
     // (value, gradient in the element's variable order, nonzero Hessian diagonal entry)
     let expected: [(f64, Vec<f64>, Option<usize>); 7] = [
         (-x1 + x2 + v1 * v1 / 2.0, vec![-1.0, 1.0, v1], Some(2)),
-        (x1 - 0.1 - v1 * dt, vec![1.0, -dt], None),
+        (x1 - 0.1 - v1 * dt, vec![-dt, 1.0], None),
         (-x2 + x1 + v2 * v2 / 2.0, vec![-1.0, 1.0, v2], Some(2)),
-        (x2 - 0.5 - v2 * dt, vec![1.0, -dt], None),
+        (x2 - 0.5 - v2 * dt, vec![-dt, 1.0], None),
         (-x1 + x2 + v3 * v3 / 2.0, vec![-1.0, 1.0, v3], Some(2)),
-        (x3 - 0.75 - v3 * dt, vec![1.0, -dt], None),
-        (x2 - x3, vec![1.0, -1.0], None),
+        (x3 - 0.75 - v3 * dt, vec![-dt, 1.0], None),
+        (x2 - x3, vec![-1.0, 1.0], None),
     ];
     let mut out = ElementOutput::new(3, 1);
     for (el, (value, grad, hess)) in s.elements.iter().zip(expected) {
@@ -166,18 +168,18 @@ fn derivatives_agree_with_finite_differences() {
 fn parameters_are_runtime_values() {
     let mut game = paper();
     let s = game.structure().unwrap();
-    let el = &s.elements[1]; // car1: x - (x0[0] + v dt)
+    let el = &s.elements[1]; // car1: x - (x0[0] + v dt), variables [v, x]
     let mut out = ElementOutput::new(2, 1);
-    let at = [2.0, 3.0];
+    let at = [3.0, 2.0];
     game.eval_element(&el.key, &at, DerivativeOrder::Gradient, &mut out)
         .unwrap();
-    assert_eq!((out.value(0), out.jacobian(0, 1)), (2.0 - 3.0, -1.0));
+    assert_eq!((out.value(0), out.jacobian(0, 0)), (2.0 - 3.0, -1.0));
     game.dt = 0.25;
     game.x0[0] = 1.0;
     game.eval_element(&el.key, &at, DerivativeOrder::Gradient, &mut out)
         .unwrap();
     assert_eq!(
-        (out.value(0), out.jacobian(0, 1)),
+        (out.value(0), out.jacobian(0, 0)),
         (2.0 - 1.0 - 0.75, -0.25)
     );
 }

@@ -96,3 +96,82 @@ fn a_valid_game_has_no_errors_and_a_broken_statement_only_its_own() {
     assert_eq!(errors.len(), 1, "{errors:#?}");
     assert!(errors[0].contains("is a vector of 2 components: arithmetic needs scalars"));
 }
+
+/// The `impl` headers of the element structs of a one-player game with
+/// these constraints, in statement order (`ElementFn < K , M >` or
+/// `SplitElementFn < N , L , M >`), and the linear coefficients emitted.
+fn element_impls(constraints: proc_macro2::TokenStream) -> (Vec<String>, Vec<String>) {
+    let code = gne_macros_codegen::try_expand(quote! {
+        struct G {
+            params { n: usize, j: usize }
+            player p {
+                state x: [3] over 0..=n;
+                var y;
+                var z;
+                minimize y * y;
+                subject_to { #constraints }
+            }
+        }
+    })
+    .expect("expands")
+    .to_string();
+    let impls = code
+        .split("impl :: gne_core :: element :: ")
+        .skip(2) // the text before, and the cost `y * y`
+        .map(|s| s.split(" for ").next().unwrap().to_string())
+        .collect();
+    let coefficients = code
+        .split("if __gne_c == __gne_j {")
+        .skip(1)
+        .map(|s| s.split('}').next().unwrap().trim().to_string())
+        .collect();
+    (impls, coefficients)
+}
+
+#[test]
+fn bare_references_that_the_other_side_does_not_read_enter_linearly() {
+    let (impls, coefficients) = element_impls(quote! {
+        for k in 0..n { x[k + 1] == f(&x[k], z); }
+        for k in 0..n { g(&x[k]) == x[k + 1]; }
+        y <= z * z;
+        -y >= z.sin();
+        x[1][0] == x[1][1] * x[1][2];
+        (-(x[2][1])) <= x[2][0] * z;
+    });
+    assert_eq!(
+        impls,
+        [
+            "SplitElementFn < 4usize , 3usize , 3usize >",
+            "SplitElementFn < 3usize , 3usize , 3usize >",
+            "SplitElementFn < 1usize , 1usize , 1usize >",
+            "SplitElementFn < 1usize , 1usize , 1usize >",
+            "SplitElementFn < 2usize , 1usize , 1usize >",
+            "SplitElementFn < 2usize , 1usize , 1usize >",
+        ]
+    );
+    // x - f, g - x, y - z^2, z.sin() - (-y), x0 - x1 x2, -x1 - x0 z.
+    assert_eq!(coefficients, ["1.0", "- 1.0", "1.0", "1.0", "1.0", "- 1.0"]);
+}
+
+#[test]
+fn references_read_on_both_sides_or_at_runtime_components_stay_dual() {
+    let (impls, _) = element_impls(quote! {
+        for k in 0..n { x[k + 1] == f(&x[k + 1], z); }
+        x[1][0] == x[1][0] * z;
+        x[1][0] == x[1] [j] * z;
+        x[1][j] == z * z;
+        -1.0 <= y * z <= 1.0;
+        y * 2.0 == z * z;
+    });
+    assert_eq!(
+        impls,
+        [
+            "ElementFn < 4usize , 3usize >",
+            "ElementFn < 2usize , 1usize >",
+            "ElementFn < 4usize , 1usize >",
+            "ElementFn < 4usize , 1usize >",
+            "ElementFn < 2usize , 2usize >",
+            "ElementFn < 2usize , 1usize >",
+        ]
+    );
+}

@@ -1,12 +1,13 @@
-//! One struct per element template implementing `ElementFn<K, M>`: it
-//! holds the game (for its parameters) and the loop indices, binds the
-//! slots of the local vector, and evaluates the user's expression.
+//! One struct per element template implementing `ElementFn<K, M>` (or
+//! `SplitElementFn<N, L, M>` when its last slot enters linearly): it holds
+//! the game (for its parameters) and the loop indices, binds the slots of
+//! the local vector, and evaluates the user's expression.
 
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
 use super::variant_name;
-use crate::ir::{ElementTemplate, Game, SlotPiece};
+use crate::ir::{ElementTemplate, Game, LinearPart, SlotPiece};
 
 /// `__Elem{Variant}`
 pub fn element_struct_name(game: &Game, t: &ElementTemplate) -> syn::Ident {
@@ -32,8 +33,10 @@ pub fn element_structs(game: &Game) -> TokenStream {
         let vars = index_vars(game, t);
         let k = t.num_vars();
         let m = t.outputs;
+        let n = t.nonlinear_vars();
+        let bound = t.slots.len() - usize::from(t.linear.is_some());
         let mut offset = 0usize;
-        let bindings = t.slots.iter().map(|slot| {
+        let bindings = t.slots[..bound].iter().map(|slot| {
             let b = &slot.binding;
             let code = match slot.piece {
                 SlotPiece::Whole { scalar: true, .. } | SlotPiece::Component(_) => {
@@ -50,6 +53,40 @@ pub fn element_structs(game: &Game) -> TokenStream {
         });
         let body = &t.body;
         let doc = format!(" `{}`", t.site.source);
+        let imp = match t.linear {
+            None => quote! {
+                impl ::gne_core::element::ElementFn<#k, #m> for #sname<'_> {
+                    #[inline]
+                    fn eval<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(&self, __gne_v: &[D; #k]) -> [D; #m] {
+                        let __gne_game: &#name = self.__gne_game;
+                        #(let #vars: usize = self.#vars;)*
+                        #(#bindings)*
+                        #body
+                    }
+                }
+            },
+            // The last slot enters linearly: dual numbers only over the others.
+            Some(LinearPart { vars: l, coefficient }) => {
+                let coefficient = if coefficient > 0.0 { quote!(1.0) } else { quote!(-1.0) };
+                quote! {
+                    impl ::gne_core::element::SplitElementFn<#n, #l, #m> for #sname<'_> {
+                        #[inline]
+                        fn eval_nonlinear<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(&self, __gne_v: &[D; #n]) -> [D; #m] {
+                            let __gne_game: &#name = self.__gne_game;
+                            #(let #vars: usize = self.#vars;)*
+                            #(#bindings)*
+                            #body
+                        }
+
+                        fn linear_coefficients(&self) -> [[f64; #l]; #m] {
+                            ::core::array::from_fn(|__gne_c| {
+                                ::core::array::from_fn(|__gne_j| if __gne_c == __gne_j { #coefficient } else { 0.0 })
+                            })
+                        }
+                    }
+                }
+            }
+        };
         quote! {
             #[doc = #doc]
             struct #sname<'a> {
@@ -57,15 +94,7 @@ pub fn element_structs(game: &Game) -> TokenStream {
                 #(#vars: usize,)*
             }
 
-            impl ::gne_core::element::ElementFn<#k, #m> for #sname<'_> {
-                #[inline]
-                fn eval<D: ::gne_core::num_dual::DualNum<Primitive = f64> + Copy>(&self, __gne_v: &[D; #k]) -> [D; #m] {
-                    let __gne_game: &#name = self.__gne_game;
-                    #(let #vars: usize = self.#vars;)*
-                    #(#bindings)*
-                    #body
-                }
-            }
+            #imp
         }
     });
     quote!(#(#items)*)

@@ -28,8 +28,13 @@ pub fn game_impl(game: &Game) -> TokenStream {
         } else {
             quote!(#key::#v { #(#vars),* })
         };
+        let evaluate = if t.linear.is_some() {
+            quote!(evaluate_split)
+        } else {
+            quote!(evaluate)
+        };
         quote! {
-            #pattern => ::gne_core::element::evaluate(
+            #pattern => ::gne_core::element::#evaluate(
                 &#s { __gne_game: self, #(#vars),* }, x_local, order, out,
             ),
         }

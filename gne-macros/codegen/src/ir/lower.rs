@@ -12,8 +12,8 @@ use super::expr::{Analyzer, Class, Out, Shape, arith, floatify, type_kind};
 use super::scope::{Names, Resolved, Scope, source_text};
 use super::uses::{UsePiece, UseTable};
 use super::{
-    BoundTarget, BoundTemplate, BoundValue, ElemKind, ElementTemplate, Game, Group, LoopIr, Param,
-    PlayerRef, PlayerValues, RefKey, Section, Site, StageRange, Var,
+    BoundTarget, BoundTemplate, BoundValue, ElemKind, ElementTemplate, Game, Group, LinearPart,
+    LoopIr, Param, PlayerRef, PlayerValues, RefKey, Section, Site, StageRange, Var,
 };
 use crate::diag::Errors;
 use crate::names::upper_snake;
@@ -534,7 +534,15 @@ impl Walker<'_, '_> {
             return;
         }
         let e = out.tokens();
-        self.element(scope, uses, site, ElemKind::Cost, 1, quote!([#e]));
+        self.element(
+            scope,
+            uses,
+            site,
+            ElemKind::Cost,
+            1,
+            quote!([#e]),
+            Vec::new(),
+        );
     }
 
     fn constraint(&mut self, scope: &Scope, rel: Relation, site: Site) {
@@ -672,6 +680,7 @@ impl Walker<'_, '_> {
                 inequality,
                 2,
                 quote!([#lo_part, #hi_part]),
+                Vec::new(),
             );
             return;
         }
@@ -732,10 +741,20 @@ impl Walker<'_, '_> {
                         r.clone().operand(),
                     )
                     .tokens();
-                    self.element(scope, uses, site, ElemKind::Equality, 1, quote!([#d]));
+                    let splits = scalar_splits(l, r);
+                    self.element(
+                        scope,
+                        uses,
+                        site,
+                        ElemKind::Equality,
+                        1,
+                        quote!([#d]),
+                        splits,
+                    );
                 } else {
                     let body = vector_difference(l, r, outputs);
-                    self.element(scope, uses, site, ElemKind::Equality, outputs, body);
+                    let splits = vector_splits(l, r, outputs);
+                    self.element(scope, uses, site, ElemKind::Equality, outputs, body, splits);
                 }
             }
             RelKind::Le | RelKind::Ge => {
@@ -785,7 +804,8 @@ impl Walker<'_, '_> {
                     outs[big].clone().operand(),
                 )
                 .tokens();
-                self.element(scope, uses, site, inequality, 1, quote!([#g]));
+                let splits = scalar_splits(&outs[small], &outs[big]);
+                self.element(scope, uses, site, inequality, 1, quote!([#g]), splits);
             }
             RelKind::Ne => unreachable!("rejected above"),
         }
@@ -833,6 +853,8 @@ impl Walker<'_, '_> {
         });
     }
 
+    /// Records an element with `body` (of type `[D; outputs]`), or with the
+    /// body of the first of `splits` whose reference has a slot of its own.
     #[allow(clippy::too_many_arguments)]
     fn element(
         &mut self,
@@ -842,10 +864,32 @@ impl Walker<'_, '_> {
         kind: ElemKind,
         outputs: usize,
         body: TokenStream,
+        splits: Vec<SplitCandidate>,
     ) {
-        let Some(g) = uses.gather(scope, self.errors) else {
+        let Some(mut g) = uses.gather(scope, self.errors) else {
             return;
         };
+        let total: usize = g.slots.iter().map(|s| s.piece.count()).sum();
+        let mut body = body;
+        let mut linear = None;
+        for split in splits {
+            if !uses.is_exclusive(&split.marker) {
+                continue;
+            }
+            let slots = g.slots.clone();
+            match g.move_to_end(&uses, &split.marker) {
+                // One linear variable per output, and something nonlinear left.
+                Some(vars) if vars == outputs && vars < total => {
+                    body = split.body;
+                    linear = Some(LinearPart {
+                        vars,
+                        coefficient: split.coefficient,
+                    });
+                    break;
+                }
+                _ => g.slots = slots,
+            }
+        }
         let body = g.substitute(body);
         self.elements.push(ElementTemplate {
             site,
@@ -856,8 +900,117 @@ impl Walker<'_, '_> {
             body,
             check_duplicates: g.check_duplicates,
             runtime_components: g.runtime_components,
+            linear,
         });
     }
+}
+
+/// A way to write a constraint element `l - r` with one bare reference
+/// entering linearly (see [`LinearPart`]).
+struct SplitCandidate {
+    /// The marker of the reference.
+    marker: Ident,
+    /// Its coefficient in every output (`+1` or `-1`).
+    coefficient: f64,
+    /// The element without it: an expression of type `[D; M]` that does not
+    /// read the reference.
+    body: TokenStream,
+}
+
+/// `Some((marker, sign))` if `out` is a single decision-variable reference,
+/// possibly negated or in parentheses (`x[k][0]`, `-(x[k][0])`): `out` is
+/// then `sign` times that reference.
+fn linear_reference(out: &Out) -> Option<(Ident, f64)> {
+    if let Some(m) = &out.bare {
+        return Some((m.clone(), 1.0));
+    }
+    fn walk(e: &Expr) -> Option<(Ident, f64)> {
+        match e {
+            Expr::Paren(p) => walk(&p.expr),
+            Expr::Group(g) => walk(&g.expr),
+            Expr::Unary(u) if matches!(u.op, syn::UnOp::Neg(_)) => {
+                walk(&u.expr).map(|(m, sign)| (m, -sign))
+            }
+            Expr::Verbatim(tokens) => {
+                let mut trees = tokens.clone().into_iter();
+                match (trees.next(), trees.next()) {
+                    (Some(proc_macro2::TokenTree::Ident(id)), None)
+                        if id.to_string().starts_with("__gne_use_") =>
+                    {
+                        Some((id, 1.0))
+                    }
+                    _ => None,
+                }
+            }
+            _ => None,
+        }
+    }
+    if out.class != Class::Dual {
+        return None;
+    }
+    walk(&out.expr)
+}
+
+/// The splits of a scalar element `l - r`: `sign v - r` or `l - sign v`.
+fn scalar_splits(l: &Out, r: &Out) -> Vec<SplitCandidate> {
+    let mut splits = Vec::new();
+    if let Some((marker, sign)) = linear_reference(l)
+        && r.class == Class::Dual
+    {
+        let r = r.clone().operand().tokens();
+        splits.push(SplitCandidate {
+            marker,
+            coefficient: sign,
+            body: quote!([-#r]),
+        });
+    }
+    if let Some((marker, sign)) = linear_reference(r)
+        && l.class == Class::Dual
+    {
+        let l = l.tokens();
+        splits.push(SplitCandidate {
+            marker,
+            coefficient: -sign,
+            body: quote!([#l]),
+        });
+    }
+    splits
+}
+
+/// The splits of a vector equality `l == r` of `n` components: `v - r` or
+/// `l - v` for a bare vector `v`.
+fn vector_splits(l: &Out, r: &Out, n: usize) -> Vec<SplitCandidate> {
+    let n = syn::Index::from(n);
+    let mut splits = Vec::new();
+    if let Some(marker) = &l.bare
+        && r.class == Class::Dual
+    {
+        let (re, rs) = (r.tokens(), r.expr.span());
+        let rhs = quote_spanned!(rs=> let __gne_rhs: [D; #n] = #re;);
+        splits.push(SplitCandidate {
+            marker: marker.clone(),
+            coefficient: 1.0,
+            body: quote! {
+                #rhs
+                ::core::array::from_fn(|__gne_c| -__gne_rhs[__gne_c])
+            },
+        });
+    }
+    if let Some(marker) = &r.bare
+        && l.class == Class::Dual
+    {
+        let (le, ls) = (l.tokens(), l.expr.span());
+        let lhs = quote_spanned!(ls=> let __gne_lhs: [D; #n] = #le;);
+        splits.push(SplitCandidate {
+            marker: marker.clone(),
+            coefficient: -1.0,
+            body: quote! {
+                #lhs
+                __gne_lhs
+            },
+        });
+    }
+    splits
 }
 
 fn count_statements(items: &[Item]) -> usize {

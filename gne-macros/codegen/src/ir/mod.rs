@@ -259,12 +259,33 @@ pub struct ElementTemplate {
     /// Component indices only known at runtime: `(key, index, dim)`, checked
     /// when the structure is built, so that `eval` never indexes out of range.
     pub runtime_components: Vec<(usize, IntExpr, usize)>,
+    /// The constraint is `+-v - f(..)` (or `f(..) -+ v`) for a bare reference
+    /// `v` that `f` does not read: `v` is the last slot, and `body` computes
+    /// only the nonlinear part `f` over the other slots.
+    pub linear: Option<LinearPart>,
+}
+
+/// The linear part of a split element: its last slot (`L` local variables)
+/// enters output `c` as `coefficient * v_c`, with `L == M`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinearPart {
+    /// Number of linear local variables `L` (the last slot's size).
+    pub vars: usize,
+    /// `+1.0` or `-1.0`: the coefficient of linear variable `c` in output `c`
+    /// (every other coefficient is zero).
+    pub coefficient: f64,
 }
 
 impl ElementTemplate {
     /// Number of local variables `K`.
     pub fn num_vars(&self) -> usize {
         self.slots.iter().map(|s| s.piece.count()).sum()
+    }
+
+    /// Number of local variables that enter nonlinearly (`K - L` for a split
+    /// element, `K` otherwise): the slots before the linear one.
+    pub fn nonlinear_vars(&self) -> usize {
+        self.num_vars() - self.linear.map_or(0, |l| l.vars)
     }
 }
 

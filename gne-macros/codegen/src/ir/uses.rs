@@ -119,13 +119,35 @@ impl UseTable {
 
     /// The key of the use behind `marker`, if it is one.
     pub fn key_of_marker(&self, marker: &syn::Ident) -> Option<(&RefKey, &UsePiece)> {
-        let n: usize = marker
-            .to_string()
-            .strip_prefix("__gne_use_")?
-            .parse()
-            .ok()?;
-        let u = self.uses.get(n)?;
+        let u = self.uses.get(marker_index(marker)?)?;
         Some((&self.keys[u.key], &u.piece))
+    }
+
+    /// Whether the use behind `marker` is the only one that reads its
+    /// variables: a whole vector (or scalar) with no other use of the same
+    /// (block, stage), or a constant component that no other use of it names
+    /// (neither that component, nor the whole vector, nor a runtime
+    /// component). Its slot then holds exactly the variables of this use.
+    pub fn is_exclusive(&self, marker: &syn::Ident) -> bool {
+        let Some(n) = marker_index(marker) else {
+            return false;
+        };
+        let Some(this) = self.uses.get(n) else {
+            return false;
+        };
+        let own = match this.piece {
+            UsePiece::Whole => None,
+            UsePiece::Component(c) => Some(c),
+            UsePiece::Dynamic(_) => return false,
+        };
+        self.uses
+            .iter()
+            .enumerate()
+            .filter(|(m, u)| *m != n && u.key == this.key)
+            .all(|(_, u)| match (own, &u.piece) {
+                (Some(c), UsePiece::Component(d)) => c != *d,
+                _ => false,
+            })
     }
 
     /// Lays out the slots; reports references that would read a variable
@@ -299,11 +321,35 @@ fn describe_env(env: &Env) -> String {
     format!(" when {}", parts.join(", "))
 }
 
+/// The number `n` of a marker `__gne_use_{n}`.
+fn marker_index(marker: &syn::Ident) -> Option<usize> {
+    marker.to_string().strip_prefix("__gne_use_")?.parse().ok()
+}
+
 fn binding_at(binding: &syn::Ident, span: Span) -> syn::Ident {
     syn::Ident::new(&binding.to_string(), span)
 }
 
 impl Gathered {
+    /// Moves the slot that the use behind `marker` reads to the end of the
+    /// local vector and returns its size, if that use has a slot of its own
+    /// (see [`UseTable::is_exclusive`], which the caller checks first).
+    pub fn move_to_end(&mut self, uses: &UseTable, marker: &syn::Ident) -> Option<usize> {
+        let u = uses.uses.get(marker_index(marker)?)?;
+        let at = self.slots.iter().position(|s| {
+            s.key == u.key
+                && match (&u.piece, s.piece) {
+                    (UsePiece::Whole, SlotPiece::Whole { .. }) => true,
+                    (UsePiece::Component(c), SlotPiece::Component(d)) => *c == d,
+                    _ => false,
+                }
+        })?;
+        let slot = self.slots.remove(at);
+        let count = slot.piece.count();
+        self.slots.push(slot);
+        Some(count)
+    }
+
     /// Replaces the markers in `tokens` by the slot bindings.
     pub fn substitute(&self, tokens: TokenStream) -> TokenStream {
         tokens
