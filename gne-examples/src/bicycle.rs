@@ -34,7 +34,7 @@
 //! assert!((plant[2] - game[2]).abs() < 1e-12);
 //! ```
 
-use crate::track::{Powers, Track};
+use crate::track::{Local, Powers, Track};
 use num_dual::DualNum;
 
 /// Distance from the centre of mass to the front axle.
@@ -121,31 +121,67 @@ struct Rates<D> {
     e_y: D,
     x: D,
     y: D,
+    /// On a straight along `X` (zero curvature and heading): `x` is `s`
+    /// and `y` is `e_y`, the same numbers.
+    along_x: bool,
 }
 
+/// The rates at one stage with speed `v`; `v_sin_beta` is
+/// `v sin(beta) / l_r` (the caller shares it between stages).
 #[inline]
 fn rates<D: DualNum<Primitive = f64> + Copy>(
     track: &Track,
     steer: &Steering<D>,
     v: D,
+    v_sin_beta: D,
     e_psi: D,
     s: D,
     e_y: D,
 ) -> Rates<D> {
-    let (kappa, theta) = track.curvature_and_heading(s);
+    let (kappa, theta) = track.local_curvature_and_heading(s);
     let phi = e_psi + steer.beta;
     let (sin_phi, cos_phi) = phi.sin_cos();
+    if let (Local::Constant(0.0), Local::Constant(0.0)) = (kappa, theta) {
+        // A straight along X: s_dot = X_dot = v cos(phi), e_y_dot = Y_dot =
+        // v sin(phi), and no curvature term.
+        let (s_dot, e_y_dot) = (v * cos_phi, v * sin_phi);
+        return Rates {
+            e_psi: v_sin_beta,
+            s: s_dot,
+            e_y: e_y_dot,
+            x: s_dot,
+            y: e_y_dot,
+            along_x: true,
+        };
+    }
     // 1 / (1 - e_y kappa) as a reciprocal and two products: cheaper than a
-    // quotient under second-order duals.
-    let inv = (-(e_y * kappa) + 1.0).recip();
-    let s_dot = v * (cos_phi * inv);
-    let (sin_g, cos_g) = (theta + phi).sin_cos();
+    // quotient under second-order duals. A locally constant curvature (a
+    // straight, mid-arc) needs no dual product with kappa, a zero one none
+    // of it (the same numbers: 1 / (1 - 0) = 1 and kappa s_dot = 0).
+    let (s_dot, e_psi_dot) = match kappa {
+        Local::Constant(0.0) => (v * cos_phi, v_sin_beta),
+        Local::Constant(k) => {
+            let inv = (-(e_y * k) + 1.0).recip();
+            let s_dot = v * (cos_phi * inv);
+            (s_dot, v_sin_beta - s_dot * k)
+        }
+        Local::Varying(k) => {
+            let inv = (-(e_y * k) + 1.0).recip();
+            let s_dot = v * (cos_phi * inv);
+            (s_dot, v_sin_beta - k * s_dot)
+        }
+    };
+    let (sin_g, cos_g) = match theta {
+        Local::Constant(t) => (phi + t).sin_cos(),
+        Local::Varying(t) => (t + phi).sin_cos(),
+    };
     Rates {
-        e_psi: v * steer.sin_beta_over_lr - kappa * s_dot,
+        e_psi: e_psi_dot,
         s: s_dot,
         e_y: v * sin_phi,
         x: v * cos_g,
         y: v * sin_g,
+        along_x: false,
     }
 }
 
@@ -164,7 +200,8 @@ pub fn derivative<D: DualNum<Primitive = f64> + Copy>(
     u: &[D; 2],
 ) -> [D; 6] {
     let steer = steering(u[1]);
-    let r = rates(track, &steer, x[0], x[1], x[2], x[3]);
+    let v_sin_beta = x[0] * steer.sin_beta_over_lr;
+    let r = rates(track, &steer, x[0], v_sin_beta, x[1], x[2], x[3]);
     [u[0], r.e_psi, r.s, r.e_y, r.x, r.y]
 }
 
@@ -179,14 +216,18 @@ pub fn rk4_step<D: DualNum<Primitive = f64> + Copy>(
     let steer = steering(u[1]);
     let (a, v, e_psi, s, e_y) = (u[0], x[0], x[1], x[2], x[3]);
     let half = 0.5 * dt;
-    // v_dot = a is constant: the stage speeds are exact and shared.
+    // v_dot = a is constant: the stage speeds are exact and shared, and so
+    // is v sin(beta) / l_r at each stage (two products instead of four).
     let v_half = v + a * half;
     let v_end = v + a * dt;
-    let k1 = rates(track, &steer, v, e_psi, s, e_y);
+    let (v_sb, a_sb) = (v * steer.sin_beta_over_lr, a * steer.sin_beta_over_lr);
+    let (v_half_sb, v_end_sb) = (v_sb + a_sb * half, v_sb + a_sb * dt);
+    let k1 = rates(track, &steer, v, v_sb, e_psi, s, e_y);
     let k2 = rates(
         track,
         &steer,
         v_half,
+        v_half_sb,
         e_psi + k1.e_psi * half,
         s + k1.s * half,
         e_y + k1.e_y * half,
@@ -195,6 +236,7 @@ pub fn rk4_step<D: DualNum<Primitive = f64> + Copy>(
         track,
         &steer,
         v_half,
+        v_half_sb,
         e_psi + k2.e_psi * half,
         s + k2.s * half,
         e_y + k2.e_y * half,
@@ -203,19 +245,33 @@ pub fn rk4_step<D: DualNum<Primitive = f64> + Copy>(
         track,
         &steer,
         v_end,
+        v_end_sb,
         e_psi + k3.e_psi * dt,
         s + k3.s * dt,
         e_y + k3.e_y * dt,
     );
     let (sixth, third) = (dt / 6.0, dt / 3.0);
-    let combine = |x: D, r1: D, r2: D, r3: D, r4: D| x + (r1 + r4) * sixth + (r2 + r3) * third;
+    // x + (r1 + r4) dt / 6 + (r2 + r3) dt / 3, as the two increments.
+    let increments = |r1: D, r2: D, r3: D, r4: D| ((r1 + r4) * sixth, (r2 + r3) * third);
+    let (e_psi_a, e_psi_b) = increments(k1.e_psi, k2.e_psi, k3.e_psi, k4.e_psi);
+    let (s_a, s_b) = increments(k1.s, k2.s, k3.s, k4.s);
+    let (e_y_a, e_y_b) = increments(k1.e_y, k2.e_y, k3.e_y, k4.e_y);
+    // Along X every stage has X_dot = s_dot and Y_dot = e_y_dot.
+    let ((x_a, x_b), (y_a, y_b)) = if k1.along_x && k2.along_x && k3.along_x && k4.along_x {
+        ((s_a, s_b), (e_y_a, e_y_b))
+    } else {
+        (
+            increments(k1.x, k2.x, k3.x, k4.x),
+            increments(k1.y, k2.y, k3.y, k4.y),
+        )
+    };
     [
         v_end,
-        combine(e_psi, k1.e_psi, k2.e_psi, k3.e_psi, k4.e_psi),
-        combine(s, k1.s, k2.s, k3.s, k4.s),
-        combine(e_y, k1.e_y, k2.e_y, k3.e_y, k4.e_y),
-        combine(x[4], k1.x, k2.x, k3.x, k4.x),
-        combine(x[5], k1.y, k2.y, k3.y, k4.y),
+        e_psi + e_psi_a + e_psi_b,
+        s + s_a + s_b,
+        e_y + e_y_a + e_y_b,
+        x[4] + x_a + x_b,
+        x[5] + y_a + y_b,
     ]
 }
 
@@ -283,4 +339,83 @@ pub fn simulate_substeps(
 pub fn initial_state(track: &Track, s: f64, e_y: f64, v: f64) -> [f64; 6] {
     let [x, y] = track.to_global(s, e_y);
     [v, 0.0, s, e_y, x, y]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use num_dual::Dual2SVec64;
+
+    /// Values, Jacobian and Hessians of the 6 outputs in the 8 inputs.
+    type Derivatives = ([f64; 6], [[f64; 8]; 6], [[[f64; 8]; 8]; 6]);
+
+    /// Values, Jacobian and Hessians of `rk4_step` in `(x, u)`.
+    fn derivatives(track: &Track, z: [f64; 8]) -> Derivatives {
+        let v: [Dual2SVec64<8>; 8] =
+            std::array::from_fn(|i| Dual2SVec64::from_re(z[i]).derivative(i));
+        let r = rk4_step(
+            track,
+            &[v[0], v[1], v[2], v[3], v[4], v[5]],
+            &[v[6], v[7]],
+            GAME_DT,
+        );
+        let mut jac = [[0.0; 8]; 6];
+        let mut hess = [[[0.0; 8]; 8]; 6];
+        for c in 0..6 {
+            for i in 0..8 {
+                jac[c][i] = r[c].v1.0.map_or(0.0, |g| g[i]);
+                for j in 0..8 {
+                    hess[c][i][j] = r[c].v2.0.map_or(0.0, |h| h[(i, j)]);
+                }
+            }
+        }
+        (r.map(|d| d.re), jac, hess)
+    }
+
+    fn step(track: &Track, z: [f64; 8]) -> [f64; 6] {
+        rk4_step(
+            track,
+            &[z[0], z[1], z[2], z[3], z[4], z[5]],
+            &[z[6], z[7]],
+            GAME_DT,
+        )
+    }
+
+    /// The constant-curvature paths (straight, curve) and the varying one
+    /// (next to a join of the L-track) against central differences.
+    #[test]
+    fn derivatives_on_every_curvature_path_match_finite_differences() {
+        for (track, s) in [
+            (Track::straight(), 1.0),
+            (Track::curve(), 0.7),
+            (Track::l_track(), 2.2),
+        ] {
+            let z = [1.7, 0.08, s, 0.12, 0.4, -0.3, 0.6, 0.2];
+            let (val, jac, hess) = derivatives(&track, z);
+            assert_eq!(val, step(&track, z));
+            let h = 1e-5;
+            for i in 0..8 {
+                let (mut zp, mut zm) = (z, z);
+                zp[i] += h;
+                zm[i] -= h;
+                let (fp, fm) = (step(&track, zp), step(&track, zm));
+                let (jp, jm) = (derivatives(&track, zp).1, derivatives(&track, zm).1);
+                for c in 0..6 {
+                    let fd = (fp[c] - fm[c]) / (2.0 * h);
+                    assert!(
+                        (jac[c][i] - fd).abs() < 1e-7 * (1.0 + fd.abs()),
+                        "d{c}/d{i} at s = {s}"
+                    );
+                    for j in 0..8 {
+                        let fd2 = (jp[c][j] - jm[c][j]) / (2.0 * h);
+                        assert!(
+                            (hess[c][j][i] - fd2).abs() < 1e-6 * (1.0 + fd2.abs()),
+                            "d2{c}/d{j}d{i} at s = {s}: {} vs {fd2}",
+                            hess[c][j][i]
+                        );
+                    }
+                }
+            }
+        }
+    }
 }

@@ -343,14 +343,6 @@ impl<K: Clone> KktAssembly<K> {
         Ok(())
     }
 
-    fn weight(&self, plan: &ElementPlan<K>, a: usize, c: usize) -> f64 {
-        if plan.role == Role::Shared {
-            self.weights[plan.holder_player[a] * self.num_shared + plan.shared_row + c]
-        } else {
-            1.0
-        }
-    }
-
     fn assemble<G: Game<Key = K>>(
         &mut self,
         game: &G,
@@ -384,58 +376,11 @@ impl<K: Clone> KktAssembly<K> {
                 continue;
             }
             let out = &self.out;
-            if plan.role == Role::Cost {
-                for a in 0..k {
-                    let r = plan.holder_z[a];
-                    if r == NONE {
-                        continue;
-                    }
-                    f[r] += out.jacobian(0, a);
-                    if let Some(jac) = jac.as_deref_mut() {
-                        for b in 0..k {
-                            let s = plan.hess_slots[a * k + b];
-                            if s != NONE {
-                                jac[s] += out.hessian(0, a, b);
-                            }
-                        }
-                    }
+            match jac.as_deref_mut() {
+                Some(jac) => {
+                    scatter_with_jacobian(plan, out, z, &self.weights, self.num_shared, f, jac)
                 }
-                continue;
-            }
-            let sign = if plan.role == Role::Equality {
-                1.0
-            } else {
-                -1.0
-            };
-            for c in 0..plan.outputs {
-                let mrow = plan.first_mult + c;
-                let y = z[mrow];
-                f[mrow] = sign * out.value(c);
-                if let Some(jac) = jac.as_deref_mut() {
-                    for b in 0..k {
-                        let s = plan.row_slots[c * k + b];
-                        if s != NONE {
-                            jac[s] += sign * out.jacobian(c, b);
-                        }
-                    }
-                }
-                for a in 0..k {
-                    let r = plan.holder_z[a];
-                    if r == NONE {
-                        continue;
-                    }
-                    let w = self.weight(plan, a, c);
-                    f[r] += w * y * out.jacobian(c, a);
-                    if let Some(jac) = jac.as_deref_mut() {
-                        jac[plan.col_slots[c * k + a]] += w * out.jacobian(c, a);
-                        for b in 0..k {
-                            let s = plan.hess_slots[a * k + b];
-                            if s != NONE {
-                                jac[s] += w * y * out.hessian(c, a, b);
-                            }
-                        }
-                    }
-                }
+                None => scatter_residual(plan, out, z, &self.weights, self.num_shared, f),
             }
         }
         if self.last_error.is_some() {
@@ -476,6 +421,128 @@ impl<K: Clone> KktAssembly<K> {
             costs[term.player] += self.out.value(0);
         }
         Ok(costs)
+    }
+}
+
+/// Weight of output `c` of `plan` in the stationarity row of its local
+/// variable `a`: the shared-multiplier weight `A_i` of the row's player for
+/// shared constraints, `1` otherwise.
+#[inline]
+fn weight<K>(plan: &ElementPlan<K>, weights: &[f64], num_shared: usize, a: usize, c: usize) -> f64 {
+    if plan.role == Role::Shared {
+        weights[plan.holder_player[a] * num_shared + plan.shared_row + c]
+    } else {
+        1.0
+    }
+}
+
+/// Adds one evaluated element (first derivatives) to `F`: the constraint
+/// values to its multiplier rows, `J' y` (or the cost gradient) to the
+/// stationarity rows.
+fn scatter_residual<K>(
+    plan: &ElementPlan<K>,
+    out: &ElementOutput,
+    z: &[f64],
+    weights: &[f64],
+    num_shared: usize,
+    f: &mut [f64],
+) {
+    if plan.role == Role::Cost {
+        for (a, &r) in plan.holder_z.iter().enumerate() {
+            if r != NONE {
+                f[r] += out.jacobian(0, a);
+            }
+        }
+        return;
+    }
+    let sign = if plan.role == Role::Equality {
+        1.0
+    } else {
+        -1.0
+    };
+    for c in 0..plan.outputs {
+        let mrow = plan.first_mult + c;
+        let y = z[mrow];
+        f[mrow] = sign * out.value(c);
+        for (a, &r) in plan.holder_z.iter().enumerate() {
+            if r != NONE {
+                let w = weight(plan, weights, num_shared, a, c);
+                f[r] += w * y * out.jacobian(c, a);
+            }
+        }
+    }
+}
+
+/// Adds one evaluated element (second derivatives) to `F` and its
+/// Jacobian: as [`scatter_residual`], plus the constraint gradients to the
+/// multiplier rows and columns and the (multiplier-weighted) Hessians to
+/// the primal block. Contributions are added in the same order as entry by
+/// entry, output by output.
+fn scatter_with_jacobian<K>(
+    plan: &ElementPlan<K>,
+    out: &ElementOutput,
+    z: &[f64],
+    weights: &[f64],
+    num_shared: usize,
+    f: &mut [f64],
+    jac: &mut [f64],
+) {
+    let k = plan.vars.len();
+    if plan.role == Role::Cost {
+        for (a, (&r, slots)) in plan
+            .holder_z
+            .iter()
+            .zip(plan.hess_slots.chunks_exact(k))
+            .enumerate()
+        {
+            if r == NONE {
+                continue;
+            }
+            f[r] += out.jacobian(0, a);
+            for (b, &s) in slots.iter().enumerate() {
+                if s != NONE {
+                    jac[s] += out.hessian(0, a, b);
+                }
+            }
+        }
+        return;
+    }
+    let sign = if plan.role == Role::Equality {
+        1.0
+    } else {
+        -1.0
+    };
+    for c in 0..plan.outputs {
+        let mrow = plan.first_mult + c;
+        let y = z[mrow];
+        f[mrow] = sign * out.value(c);
+        for (b, &s) in plan.row_slots[c * k..(c + 1) * k].iter().enumerate() {
+            if s != NONE {
+                jac[s] += sign * out.jacobian(c, b);
+            }
+        }
+        let col_slots = &plan.col_slots[c * k..(c + 1) * k];
+        for (a, ((&r, &col), slots)) in plan
+            .holder_z
+            .iter()
+            .zip(col_slots)
+            .zip(plan.hess_slots.chunks_exact(k))
+            .enumerate()
+        {
+            if r == NONE {
+                continue;
+            }
+            let w = weight(plan, weights, num_shared, a, c);
+            let g = out.jacobian(c, a);
+            f[r] += w * y * g;
+            jac[col] += w * g;
+            let wy = w * y;
+            for (b, &s) in slots.iter().enumerate() {
+                if s != NONE {
+                    jac[s] += wy * out.hessian(c, a, b);
+                }
+            }
+        }
     }
 }
 

@@ -12,7 +12,7 @@
 //! `theta` gains the lap's turning per lap.
 
 use super::segment::Segment;
-use super::taylor::{LogisticJet, Powers, logistic_dual, softplus_dual};
+use super::taylor::{Local, LogisticJet, Powers, logistic_dual, softplus_dual};
 use num_dual::DualNum;
 
 /// Joins further than this many smoothing widths from `s` are saturated:
@@ -201,6 +201,37 @@ impl CurvatureProfile {
         }
     }
 
+    /// `(kappa(s), theta(s))`, each marked [`Local::Constant`] where its
+    /// derivatives vanish exactly: kappa on a straight or an arc beyond the
+    /// reach of every join, theta as well where kappa is zero. The numbers
+    /// are those of [`Self::eval`]; only the work differs (no dual lift of
+    /// a constant, and a linear lift of theta when kappa is constant).
+    #[inline]
+    pub(crate) fn eval_local<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        s: D,
+    ) -> (Local<D>, Local<D>) {
+        if D::NDERIV > 3 {
+            let (k, t) = self.eval_direct(s);
+            return (Local::Varying(k), Local::Varying(t));
+        }
+        let c = self.coefficients(s.re());
+        if c.kappa[1] != 0.0 || c.kappa[2] != 0.0 || c.kappa[3] != 0.0 {
+            let p = Powers::new(s).expect("order at most three");
+            return (
+                Local::Varying(p.lift(c.kappa)),
+                Local::Varying(p.lift(c.theta)),
+            );
+        }
+        let kappa = Local::Constant(c.kappa[0]);
+        if c.kappa[0] == 0.0 {
+            return (kappa, Local::Constant(c.theta[0]));
+        }
+        // theta = theta0 + kappa0 (s - s0): the lift of [theta0, kappa0, 0, 0].
+        let d = s - s.re();
+        (kappa, Local::Varying(d * c.theta[1] + c.theta[0]))
+    }
+
     /// `kappa(s)` only.
     #[inline]
     pub(crate) fn kappa<D: DualNum<Primitive = f64> + Copy>(&self, s: D) -> D {
@@ -234,5 +265,71 @@ impl CurvatureProfile {
         }
         let turned = self.period.map_or(0.0, |p| lap * p.turning);
         (kappa, f + (turned - self.f_at_zero))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::Track;
+    use super::Local;
+    use num_dual::Dual2SVec64;
+
+    type D = Dual2SVec64<2>;
+
+    /// A second-order dual in `s` (first variable) and a bystander.
+    fn at(s: f64) -> D {
+        D::from_re(s).derivative(0)
+    }
+
+    /// Value, gradient and Hessian, with absent derivatives as zeros.
+    fn parts(x: D) -> (f64, [f64; 2], [f64; 4]) {
+        let g = x.v1.0.map_or([0.0; 2], |g| [g[0], g[1]]);
+        let h =
+            x.v2.0
+                .map_or([0.0; 4], |h| [h[(0, 0)], h[(0, 1)], h[(1, 0)], h[(1, 1)]]);
+        (x.re, g, h)
+    }
+
+    fn value(l: Local<D>) -> D {
+        match l {
+            Local::Constant(c) => D::from(c),
+            Local::Varying(x) => x,
+        }
+    }
+
+    #[test]
+    fn local_evaluation_gives_the_full_evaluation_numbers() {
+        let l_track = Track::l_track();
+        let tracks = [Track::straight(), Track::curve(), l_track.clone()];
+        for track in &tracks {
+            for n in 0..400 {
+                let s = -5.0 + 0.137 * n as f64;
+                let (k, t) = track.profile.eval(at(s));
+                let (kl, tl) = track.profile.eval_local(at(s));
+                // Equal (`==` also identifies 0 and -0: `0 * d` versus none).
+                assert_eq!(parts(k), parts(value(kl)), "kappa at {s}");
+                assert_eq!(parts(t), parts(value(tl)), "theta at {s}");
+            }
+        }
+    }
+
+    #[test]
+    fn constants_are_recognised_exactly_where_derivatives_vanish() {
+        // The straight: both constant everywhere.
+        let (k, t) = Track::straight().profile.eval_local(at(3.0));
+        assert!(matches!(
+            (k, t),
+            (Local::Constant(0.0), Local::Constant(0.0))
+        ));
+        // The curve: constant curvature 1 / R, heading s / R.
+        let (k, t) = Track::curve().profile.eval_local(at(0.6));
+        assert!(matches!(k, Local::Constant(c) if (c - 1.0 / 1.2).abs() < 1e-15));
+        assert!(matches!(t, Local::Varying(t) if (parts(t).1[0] - 1.0 / 1.2).abs() < 1e-15));
+        // Next to a join of the L-track (s = 2.251): both vary.
+        let (k, t) = Track::l_track().profile.eval_local(at(2.3));
+        assert!(matches!((k, t), (Local::Varying(_), Local::Varying(_))));
+        // NaN propagates.
+        let (k, _) = Track::straight().profile.eval_local(at(f64::NAN));
+        assert!(matches!(k, Local::Varying(k) if k.re.is_nan()));
     }
 }

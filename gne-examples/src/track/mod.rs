@@ -45,7 +45,7 @@ pub use segment::{
     Segment, TrackDescription, TrackError,
 };
 
-pub(crate) use taylor::Powers;
+pub(crate) use taylor::{Local, Powers};
 
 use centerline::Centerline;
 use curvature::CurvatureProfile;
@@ -253,6 +253,18 @@ impl Track {
     #[inline]
     pub fn curvature_and_heading<D: DualNum<Primitive = f64> + Copy>(&self, s: D) -> (D, D) {
         self.profile.eval(s)
+    }
+
+    /// `(kappa(s), theta(s))` like [`Track::curvature_and_heading`], each
+    /// marked constant where its derivatives vanish exactly (straights, and
+    /// arcs away from every join), so that the bicycle model can skip dual
+    /// arithmetic with them.
+    #[inline]
+    pub(crate) fn local_curvature_and_heading<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        s: D,
+    ) -> (Local<D>, Local<D>) {
+        self.profile.eval_local(s)
     }
 
     /// Centerline point `(Xc, Yc)(s)` (accurate to about `1e-9`).

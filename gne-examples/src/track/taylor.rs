@@ -61,6 +61,19 @@ impl<D: DualNum<Primitive = f64> + Copy> Powers<D> {
     }
 }
 
+/// A function of a dual number that is either exactly constant near the
+/// point (all its Taylor coefficients beyond the value vanish) or a dual
+/// number. Arithmetic with a constant is an `f64` operation (or none at
+/// all for `0` and `1`), far cheaper than a dual product for second-order
+/// vector duals, and gives the same numbers.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Local<D> {
+    /// The value, with derivatives exactly zero.
+    Constant(f64),
+    /// A varying value.
+    Varying(D),
+}
+
 /// Logistic function and its derivatives, and softplus, at one argument,
 /// computed without overflow for any `z`.
 #[derive(Debug, Clone, Copy, PartialEq)]
