@@ -12,6 +12,7 @@
 #![warn(missing_docs)]
 
 pub mod element;
+mod float;
 pub mod game;
 pub mod mcp;
 pub mod solver;

@@ -316,3 +316,82 @@ fn report_serialises_with_snake_case_status_and_seconds() {
         "non_finite_evaluation"
     );
 }
+
+/// Regression: `(z - F).max(l)` is `l` for `F = NaN`, so a variable at its
+/// lower bound with a NaN residual used to count as complementary and the
+/// solve came back `Solved` after 0 iterations.
+#[test]
+fn nan_residual_at_a_lower_bound_is_not_solved() {
+    let mut p = ClosureMcp::new(
+        vec![0.0, 0.0],
+        vec![INF, INF],
+        JacobianPattern::dense(2),
+        |_z: &[f64], f: &mut [f64]| {
+            f[0] = f64::NAN;
+            f[1] = 1.0;
+        },
+        |_z: &[f64], j: &mut [f64]| j.copy_from_slice(&[1.0, 0.0, 0.0, 1.0]),
+    )
+    .unwrap();
+    let report = solver_for_dim(2, SolverSettings::default())
+        .solve(&mut p, &[0.0, 0.0])
+        .unwrap();
+    assert_eq!(report.status, SolveStatus::NonFiniteEvaluation);
+    assert!(!report.is_solved());
+    assert!(!report.residual.is_finite() || report.residual > 0.0);
+}
+
+#[test]
+fn nan_residual_at_an_upper_bound_and_in_the_interior_is_not_solved() {
+    // Component 0 sits at its upper bound, component 1 in the interior of a
+    // box; either one being NaN must keep the solve from `Solved`.
+    for bad in 0..2 {
+        let residual = move |_z: &[f64], f: &mut [f64]| {
+            f.fill(0.0);
+            f[0] = -1.0; // complementary at the upper bound
+            f[bad] = f64::NAN;
+        };
+        let mut p = ClosureMcp::new(
+            vec![-1.0, -1.0],
+            vec![1.0, 1.0],
+            JacobianPattern::dense(2),
+            residual,
+            |_z: &[f64], j: &mut [f64]| j.copy_from_slice(&[1.0, 0.0, 0.0, 1.0]),
+        )
+        .unwrap();
+        let report = solver_for_dim(2, SolverSettings::default())
+            .solve(&mut p, &[1.0, 0.0])
+            .unwrap();
+        assert_eq!(
+            report.status,
+            SolveStatus::NonFiniteEvaluation,
+            "NaN in F[{bad}]"
+        );
+        assert!(!report.is_solved());
+    }
+}
+
+#[test]
+fn nan_in_one_jacobian_entry_is_non_finite_evaluation() {
+    // F is finite and not yet solved; one Jacobian entry is NaN. The Newton
+    // matrix must not be factored into a NaN step that then "converges".
+    let mut p = ClosureMcp::new(
+        vec![-INF, -INF],
+        vec![INF, INF],
+        JacobianPattern::dense(2),
+        |z: &[f64], f: &mut [f64]| {
+            f[0] = z[0] - 1.0;
+            f[1] = z[1] + 2.0;
+        },
+        |_z: &[f64], j: &mut [f64]| j.copy_from_slice(&[1.0, f64::NAN, 0.0, 1.0]),
+    )
+    .unwrap();
+    let report = solver_for_dim(2, SolverSettings::default())
+        .solve(&mut p, &[0.0, 0.0])
+        .unwrap();
+    assert_eq!(report.status, SolveStatus::NonFiniteEvaluation);
+    assert!(
+        report.z.iter().all(|v| v.is_finite()),
+        "the last finite iterate is kept"
+    );
+}

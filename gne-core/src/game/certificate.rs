@@ -24,6 +24,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use crate::float::max_keep_nan;
 use crate::mcp::Mcp;
 use crate::solver::{SolveStatus, Solver, SolverSettings};
 
@@ -126,7 +127,8 @@ pub struct PlayerCertificate {
     /// Whether the multipliers were estimated (bare primal point) rather than
     /// taken from a solution.
     pub multipliers_estimated: bool,
-    /// `J_i` at the candidate.
+    /// `J_i` at the candidate (NaN if it is not finite there; the player is
+    /// then not certified).
     pub cost: f64,
     /// The lowest `J_i` over all feasible deviations found.
     pub best_cost: Option<f64>,
@@ -157,7 +159,7 @@ impl Certificate {
         self.players
             .iter()
             .filter_map(|p| p.improvement)
-            .fold(0.0, f64::max)
+            .fold(0.0, max_keep_nan)
     }
 
     /// The largest KKT residual of any player.
@@ -165,7 +167,7 @@ impl Certificate {
         self.players
             .iter()
             .map(|p| p.kkt_residual)
-            .fold(0.0, f64::max)
+            .fold(0.0, max_keep_nan)
     }
 }
 
@@ -258,7 +260,13 @@ fn certify<G: Game>(
             ),
         };
         let kkt_residual = br.natural_residual(&z_candidate);
-        let cost = br.player_costs(x)?[p];
+        // A cost that is not finite at the candidate is a finding about the
+        // candidate (it cannot be certified), not a failure of the certificate.
+        let cost = match br.player_costs(x) {
+            Ok(costs) => costs[p],
+            Err(GameError::NonFiniteElement { .. }) => f64::NAN,
+            Err(e) => return Err(e),
+        };
 
         let mut starts = vec![(BestResponseStart::Candidate, z_candidate)];
         starts.push((BestResponseStart::Cold, br.cold_start()));

@@ -75,8 +75,9 @@ pub fn validate_bounds(lower: &[f64], upper: &[f64]) -> Result<(), McpError> {
 }
 
 /// The natural residual `|z - mid(lower, upper, z - F)|_inf`: zero exactly at
-/// a solution, independent of any solver's reformulation. NaN in `z` or `f`
-/// gives `inf`.
+/// a solution, independent of any solver's reformulation. A NaN or infinite
+/// entry of `z` or `f` gives `inf`, whatever the bounds: `NaN.max(l)` is `l`
+/// in IEEE arithmetic, so a projection alone would hide a NaN at a bound.
 ///
 /// ```
 /// use gne_core::mcp::natural_residual;
@@ -84,10 +85,15 @@ pub fn validate_bounds(lower: &[f64], upper: &[f64]) -> Result<(), McpError> {
 /// assert_eq!(natural_residual(&[0.0], &[f64::INFINITY], &[0.0], &[2.0]), 0.0);
 /// // Interior z with F = 0.5: residual 0.5.
 /// assert_eq!(natural_residual(&[0.0], &[f64::INFINITY], &[1.0], &[0.5]), 0.5);
+/// // z at its lower bound with F = NaN is not a solution.
+/// assert_eq!(natural_residual(&[0.0], &[f64::INFINITY], &[0.0], &[f64::NAN]), f64::INFINITY);
 /// ```
 pub fn natural_residual(lower: &[f64], upper: &[f64], z: &[f64], f: &[f64]) -> f64 {
     let mut worst = 0.0f64;
     for i in 0..z.len() {
+        if !(z[i].is_finite() && f[i].is_finite()) {
+            return f64::INFINITY;
+        }
         let projected = (z[i] - f[i]).max(lower[i]).min(upper[i]);
         let r = (z[i] - projected).abs();
         if r.is_nan() {

@@ -15,6 +15,7 @@ use faer::{Conj, MatMut, Par};
 
 use super::SolverError;
 use super::refactor::StaticLu;
+use crate::float::max_abs;
 use crate::mcp::JacobianPattern;
 
 /// Why a Newton system gave no usable solution.
@@ -296,10 +297,11 @@ impl NewtonMatrix {
                 r[ri[k]] -= self.values[k] * xj;
             }
         }
-        let residual = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let h_norm = self.row_norms.iter().fold(0.0f64, |m, &v| m.max(v));
-        let x_norm = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let b_norm = self.rhs_copy.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        // `f64::max` drops a NaN operand; these maxima must keep it.
+        let residual = max_abs(r);
+        let h_norm = max_abs(&self.row_norms);
+        let x_norm = max_abs(x);
+        let b_norm = max_abs(&self.rhs_copy);
         let scale = h_norm * x_norm + b_norm;
         if residual.is_nan() || scale.is_nan() {
             return f64::INFINITY;

@@ -8,6 +8,8 @@
 //! no graph search and no allocation. A pivot that became too small relative
 //! to its column rejects the refactorization, and the caller pivots again.
 
+use crate::float::max_keep_nan;
+
 /// `P A Q = L U` with fixed `P`, `Q` and fixed patterns of `L` and `U`.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct StaticLu {
@@ -128,8 +130,15 @@ impl StaticLu {
             let pivot = work[j];
             work[j] = 0.0;
             let lower = &self.l_row[self.l_ptr[j]..self.l_ptr[j + 1]];
-            let largest = lower.iter().fold(0.0f64, |m, &i| m.max(work[i].abs()));
-            if pivot == 0.0 || !pivot.is_finite() || pivot.abs() < tolerance * largest {
+            // `f64::max` would drop a NaN below the pivot: keep it, and reject.
+            let largest = lower
+                .iter()
+                .fold(0.0, |m, &i| max_keep_nan(m, work[i].abs()));
+            if pivot == 0.0
+                || !pivot.is_finite()
+                || !largest.is_finite()
+                || pivot.abs() < tolerance * largest
+            {
                 for &i in lower {
                     work[i] = 0.0;
                 }
