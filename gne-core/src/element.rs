@@ -1,5 +1,5 @@
 //! Elements: small vector functions of a few variables, differentiated with
-//! forward-mode dual numbers.
+//! forward-mode dual numbers ([`crate::jet`]).
 //!
 //! Every cost term and constraint of a game is an *element*: a function
 //! `R^K -> R^M` of only the `K` variables it really touches (a dynamics stage
@@ -30,8 +30,9 @@
 //! assert!((out.hessian(1, 0, 0) + 3.0f64.sin()).abs() < 1e-15);
 //! ```
 
-use nalgebra::{Const, U1};
-use num_dual::{Derivative, Dual2SVec64, DualNum, DualSVec64};
+use num_dual::DualNum;
+
+use crate::jet::{Jet1, Jet2, Probe};
 
 /// A vector function of `K` variables with `M` outputs, generic over the
 /// dual-number type so that it can be evaluated for values, gradients and
@@ -63,16 +64,30 @@ pub struct NonFiniteElement {
     pub output: usize,
 }
 
+/// Marks a variable outside an output's nonlinear set.
+const OUTSIDE: usize = usize::MAX;
+
+/// Elements with at most this many dual variables are differentiated to
+/// second order in one pass; larger ones first find their nonlinear set
+/// with a [`Probe`] (see [`evaluate`]).
+const DIRECT_SECOND_ORDER: usize = 4;
+
 /// Preallocated storage for the result of one element evaluation.
 ///
 /// Sized once for the largest element of a game (`max_vars`, `max_outputs`);
 /// [`evaluate`] records the actual `K` and `M` of the element it evaluated.
-/// Layout: the Jacobian is row-major (`output * K + var`), the Hessians are
-/// stacked row-major matrices (`(output * K + i) * K + j`).
+/// Layout: the Jacobian is row-major (`output * K + var`). Second
+/// derivatives are stored only among the element's *nonlinear variables*
+/// [`hessian_vars`](Self::hessian_vars) (`S`, ascending; every second
+/// derivative involving another variable is zero): stacked row-major
+/// `|S| x |S|` matrices, see [`hessian_block`](Self::hessian_block).
 #[derive(Debug, Clone)]
 pub struct ElementOutput {
     vars: usize,
     outputs: usize,
+    hessian_vars: Vec<usize>,
+    /// Per variable: its position in `hessian_vars`, or `OUTSIDE`.
+    hessian_position: Vec<usize>,
     values: Vec<f64>,
     jacobian: Vec<f64>,
     hessians: Vec<f64>,
@@ -84,6 +99,8 @@ impl ElementOutput {
         Self {
             vars: 0,
             outputs: 0,
+            hessian_vars: Vec::with_capacity(max_vars),
+            hessian_position: vec![OUTSIDE; max_vars],
             values: vec![0.0; max_outputs],
             jacobian: vec![0.0; max_outputs * max_vars],
             hessians: vec![0.0; max_outputs * max_vars * max_vars],
@@ -107,6 +124,12 @@ impl ElementOutput {
         self.outputs
     }
 
+    /// The variables `S` among which second derivatives may be nonzero
+    /// (ascending; after a [`DerivativeOrder::Hessian`] evaluation).
+    pub fn hessian_vars(&self) -> &[usize] {
+        &self.hessian_vars
+    }
+
     /// Value of output `c`.
     pub fn value(&self, c: usize) -> f64 {
         self.values[c]
@@ -122,31 +145,245 @@ impl ElementOutput {
         self.jacobian[c * self.vars + j]
     }
 
-    /// `d2 output_c / d var_i d var_j`.
+    /// `d2 output_c / d var_i d var_j` (zero outside [`hessian_vars`](Self::hessian_vars)).
     pub fn hessian(&self, c: usize, i: usize, j: usize) -> f64 {
-        self.hessians[(c * self.vars + i) * self.vars + j]
+        let (p, q) = (self.hessian_position[i], self.hessian_position[j]);
+        if p == OUTSIDE || q == OUTSIDE {
+            return 0.0;
+        }
+        let s = self.hessian_vars.len();
+        self.hessians[(c * s + p) * s + q]
     }
 
+    /// Output `c`'s second derivatives among [`hessian_vars`](Self::hessian_vars):
+    /// row-major `|S| x |S|`, entry `(p, q)` for variables `S[p]`, `S[q]`.
+    pub fn hessian_block(&self, c: usize) -> &[f64] {
+        let s = self.hessian_vars.len();
+        &self.hessians[c * s * s..(c + 1) * s * s]
+    }
+
+    /// Checks everything the last evaluation wrote, one pass per part:
+    /// `v * 0` is 0 for finite `v` and NaN otherwise, so a sum of them is 0
+    /// exactly when every entry is finite (four lanes, so that it
+    /// vectorises). Only on failure is the first bad output searched for.
     fn check_finite(&self, order: DerivativeOrder) -> Result<(), NonFiniteElement> {
         let (k, m) = (self.vars, self.outputs);
-        for c in 0..m {
-            let mut ok = self.values[c].is_finite();
+        let s2 = self.hessian_vars.len().pow(2);
+        let part = |c: usize| {
+            let hess = if order == DerivativeOrder::Hessian {
+                &self.hessians[c * s2..(c + 1) * s2]
+            } else {
+                &[]
+            };
+            let jac = if order == DerivativeOrder::Value {
+                &[]
+            } else {
+                &self.jacobian[c * k..(c + 1) * k]
+            };
+            (jac, hess)
+        };
+        let len_j = if order == DerivativeOrder::Value {
+            0
+        } else {
+            m * k
+        };
+        let len_h = if order == DerivativeOrder::Hessian {
+            m * s2
+        } else {
+            0
+        };
+        if all_finite(&self.values[..m])
+            && all_finite(&self.jacobian[..len_j])
+            && all_finite(&self.hessians[..len_h])
+        {
+            return Ok(());
+        }
+        let output = (0..m)
+            .find(|&c| {
+                let (jac, hess) = part(c);
+                !(self.values[c].is_finite() && all_finite(jac) && all_finite(hess))
+            })
+            .unwrap_or(0);
+        Err(NonFiniteElement { output })
+    }
+
+    /// Writes the values and (unless `order` is `Value`) the Jacobian rows of
+    /// `r`, outputs over `N` dual variables followed by `L` linear variables
+    /// with coefficients `a` at `linear`.
+    fn store_first_order<const N: usize, const L: usize, const M: usize>(
+        &mut self,
+        r: &[impl FirstOrder<N>; M],
+        a: &[[f64; L]; M],
+        linear: &[f64],
+        order: DerivativeOrder,
+    ) {
+        let k = N + L;
+        self.vars = k;
+        self.outputs = M;
+        for (c, (rc, ac)) in r.iter().zip(a).enumerate() {
+            let linear_part: f64 = ac.iter().zip(linear).map(|(a, x)| a * x).sum();
+            self.values[c] = rc.value() + linear_part;
             if order != DerivativeOrder::Value {
-                ok &= self.jacobian[c * k..(c + 1) * k]
-                    .iter()
-                    .all(|v| v.is_finite());
-            }
-            if order == DerivativeOrder::Hessian {
-                ok &= self.hessians[c * k * k..(c + 1) * k * k]
-                    .iter()
-                    .all(|v| v.is_finite());
-            }
-            if !ok {
-                return Err(NonFiniteElement { output: c });
+                let row = &mut self.jacobian[c * k..(c + 1) * k];
+                row[..N].copy_from_slice(rc.gradient());
+                row[N..].copy_from_slice(ac);
             }
         }
-        Ok(())
     }
+
+    /// Sets the nonlinear set to the variables of the bits of `mask`.
+    fn set_hessian_vars(&mut self, mask: u64, vars: usize) {
+        self.hessian_vars.clear();
+        self.hessian_position[..vars].fill(OUTSIDE);
+        for i in 0..vars {
+            if mask >> i & 1 == 1 {
+                self.hessian_position[i] = self.hessian_vars.len();
+                self.hessian_vars.push(i);
+            }
+        }
+    }
+
+    /// Sets the nonlinear set to the first `n` variables.
+    fn set_leading_hessian_vars(&mut self, n: usize) {
+        self.hessian_vars.clear();
+        self.hessian_vars.extend(0..n);
+        self.hessian_position[..n].copy_from_slice(&self.hessian_vars);
+        self.hessian_position[n..self.vars].fill(OUTSIDE);
+    }
+
+    /// Stores the leading `|S| x |S|` block of each jet's Hessian (the jets
+    /// were seeded with the nonlinear variables in the leading directions).
+    fn store_hessians<const C: usize, const M: usize>(&mut self, r: &[Jet2<C>; M]) {
+        let s = self.hessian_vars.len();
+        for (c, rc) in r.iter().enumerate() {
+            let block = &mut self.hessians[c * s * s..(c + 1) * s * s];
+            for (dst, row) in block.chunks_exact_mut(s.max(1)).zip(&rc.hess) {
+                dst.copy_from_slice(&row[..s]);
+            }
+        }
+    }
+}
+
+/// Whether every entry is finite; see [`ElementOutput::check_finite`].
+fn all_finite(v: &[f64]) -> bool {
+    let mut lanes = [0.0f64; 4];
+    let chunks = v.chunks_exact(4);
+    let tail = chunks.remainder();
+    for chunk in chunks {
+        for (l, &x) in lanes.iter_mut().zip(chunk) {
+            *l += x * 0.0;
+        }
+    }
+    for &x in tail {
+        lanes[0] += x * 0.0;
+    }
+    lanes.iter().sum::<f64>() == 0.0
+}
+
+/// The value and gradient of a first-order (or richer) jet.
+trait FirstOrder<const N: usize> {
+    fn value(&self) -> f64;
+    fn gradient(&self) -> &[f64; N];
+}
+
+/// Plain values: [`ElementOutput::store_first_order`] reads no gradient
+/// for [`DerivativeOrder::Value`]; this one is all zeros.
+impl<const N: usize> FirstOrder<N> for (f64, [f64; N]) {
+    fn value(&self) -> f64 {
+        self.0
+    }
+    fn gradient(&self) -> &[f64; N] {
+        &self.1
+    }
+}
+
+macro_rules! first_order {
+    ($($jet:ident),*) => {$(
+        impl<const N: usize> FirstOrder<N> for $jet<N> {
+            fn value(&self) -> f64 {
+                self.re
+            }
+            fn gradient(&self) -> &[f64; N] {
+                &self.grad
+            }
+        }
+    )*};
+}
+first_order!(Jet1, Jet2, Probe);
+
+/// Evaluates `f` to `order` at `x` (length `N`) and stores the result, with
+/// `L` trailing linear variables (coefficients `a`, values `linear`).
+///
+/// Second order: elements of at most [`DIRECT_SECOND_ORDER`] variables (or
+/// more than 64) in one [`Jet2<N>`] pass. Larger ones in two: a [`Probe`]
+/// for the values, the Jacobian and the nonlinear set `S`, then a [`Jet2`]
+/// seeded only with `S` (4 or 8 directions); a `Jet2<N>` only if `S` is
+/// larger.
+fn evaluate_parts<const N: usize, const L: usize, const M: usize, F>(
+    f: F,
+    x: &[f64],
+    a: &[[f64; L]; M],
+    linear: &[f64],
+    order: DerivativeOrder,
+    out: &mut ElementOutput,
+) -> Result<(), NonFiniteElement>
+where
+    F: Evaluator<N, M>,
+{
+    match order {
+        DerivativeOrder::Value => {
+            let v: [f64; N] = std::array::from_fn(|i| x[i]);
+            let r = f.run(&v).map(|v| (v, [0.0; N]));
+            out.store_first_order::<N, L, M>(&r, a, linear, order);
+        }
+        DerivativeOrder::Gradient => {
+            let v: [Jet1<N>; N] = std::array::from_fn(|i| Jet1::variable(x[i], i));
+            out.store_first_order::<N, L, M>(&f.run(&v), a, linear, order);
+        }
+        DerivativeOrder::Hessian if N <= DIRECT_SECOND_ORDER || N > 64 => {
+            let v: [Jet2<N>; N] = std::array::from_fn(|i| Jet2::variable(x[i], i));
+            let r = f.run(&v);
+            out.store_first_order::<N, L, M>(&r, a, linear, order);
+            out.set_leading_hessian_vars(N);
+            out.store_hessians(&r);
+        }
+        DerivativeOrder::Hessian => {
+            let v: [Probe<N>; N] = std::array::from_fn(|i| Probe::variable(x[i], i));
+            let probe = f.run(&v);
+            out.store_first_order::<N, L, M>(&probe, a, linear, order);
+            let mask = probe.iter().fold(0, |m, p| m | p.nonlinear);
+            out.set_hessian_vars(mask, N + L);
+            match mask.count_ones() {
+                0 => {}
+                1..=4 => hessians_over_subset::<N, 4, M, F>(&f, x, out),
+                5..=8 if N > 8 => hessians_over_subset::<N, 8, M, F>(&f, x, out),
+                _ => hessians_over_subset::<N, N, M, F>(&f, x, out),
+            }
+        }
+    }
+    out.check_finite(order)
+}
+
+/// Second derivatives among `out`'s nonlinear set from a `Jet2<C>` pass in
+/// which only those variables are seeded (the others are constants: their
+/// second derivatives are structurally zero).
+fn hessians_over_subset<const N: usize, const C: usize, const M: usize, F>(
+    f: &F,
+    x: &[f64],
+    out: &mut ElementOutput,
+) where
+    F: Evaluator<N, M>,
+{
+    let v: [Jet2<C>; N] = std::array::from_fn(|i| match out.hessian_position[i] {
+        OUTSIDE => Jet2::constant(x[i]),
+        p => Jet2::variable(x[i], p),
+    });
+    out.store_hessians(&f.run(&v));
+}
+
+/// A function generic over the dual type (an element or its nonlinear part).
+trait Evaluator<const N: usize, const M: usize> {
+    fn run<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D; N]) -> [D; M];
 }
 
 /// Evaluates `element` at `x` (length `K`) to the requested order.
@@ -171,51 +408,13 @@ pub fn evaluate<const K: usize, const M: usize, E: ElementFn<K, M>>(
         out.fits(K, M),
         "element output buffer too small for {K} vars, {M} outputs"
     );
-    out.vars = K;
-    out.outputs = M;
-    match order {
-        DerivativeOrder::Value => {
-            let v: [f64; K] = std::array::from_fn(|i| x[i]);
-            let r = element.eval(&v);
-            out.values[..M].copy_from_slice(&r);
-        }
-        DerivativeOrder::Gradient => {
-            let v: [DualSVec64<K>; K] = std::array::from_fn(|i| {
-                let mut d = DualSVec64::<K>::from_re(x[i]);
-                d.eps = Derivative::derivative_generic(Const::<K>, U1, i);
-                d
-            });
-            let r = element.eval(&v);
-            for (c, rc) in r.iter().enumerate() {
-                out.values[c] = rc.re;
-                let row = &mut out.jacobian[c * K..(c + 1) * K];
-                match &rc.eps.0 {
-                    Some(g) => row.copy_from_slice(g.as_slice()),
-                    None => row.fill(0.0),
-                }
-            }
-        }
-        DerivativeOrder::Hessian => {
-            let v: [Dual2SVec64<K>; K] =
-                std::array::from_fn(|i| Dual2SVec64::<K>::from_re(x[i]).derivative(i));
-            let r = element.eval(&v);
-            for (c, rc) in r.iter().enumerate() {
-                out.values[c] = rc.re;
-                let row = &mut out.jacobian[c * K..(c + 1) * K];
-                match &rc.v1.0 {
-                    Some(g) => row.copy_from_slice(g.as_slice()),
-                    None => row.fill(0.0),
-                }
-                let hess = &mut out.hessians[c * K * K..(c + 1) * K * K];
-                match &rc.v2.0 {
-                    // Symmetric, so column-major storage reads the same row-major.
-                    Some(h) => hess.copy_from_slice(h.as_slice()),
-                    None => hess.fill(0.0),
-                }
-            }
+    struct Whole<'a, E>(&'a E);
+    impl<const K: usize, const M: usize, E: ElementFn<K, M>> Evaluator<K, M> for Whole<'_, E> {
+        fn run<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D; K]) -> [D; M] {
+            self.0.eval(v)
         }
     }
-    out.check_finite(order)
+    evaluate_parts(Whole(element), x, &[[0.0; 0]; M], &[], order, out)
 }
 
 /// An element whose last `L` variables enter linearly with constant
@@ -232,17 +431,6 @@ pub trait SplitElementFn<const N: usize, const L: usize, const M: usize> {
     fn eval_nonlinear<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D; N]) -> [D; M];
     /// The coefficients `A` (`M x L`) of the linear part.
     fn linear_coefficients(&self) -> [[f64; L]; M];
-}
-
-/// Adapts the nonlinear part of a [`SplitElementFn`] to [`ElementFn`].
-struct NonlinearPart<'a, E, const L: usize>(&'a E);
-
-impl<const N: usize, const L: usize, const M: usize, E: SplitElementFn<N, L, M>> ElementFn<N, M>
-    for NonlinearPart<'_, E, L>
-{
-    fn eval<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D; N]) -> [D; M] {
-        self.0.eval_nonlinear(v)
-    }
 }
 
 /// Evaluates a [`SplitElementFn`] at `x` (length `N + L`) to the requested
@@ -291,43 +479,30 @@ where
         out.fits(k, M),
         "element output buffer too small for {k} vars, {M} outputs"
     );
+    struct Nonlinear<'a, E, const L: usize>(&'a E);
+    impl<const N: usize, const L: usize, const M: usize, E: SplitElementFn<N, L, M>> Evaluator<N, M>
+        for Nonlinear<'_, E, L>
+    {
+        fn run<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D; N]) -> [D; M] {
+            self.0.eval_nonlinear(v)
+        }
+    }
+    // Dual numbers over the first N variables only; the linear part's
+    // values and Jacobian columns are written straight into place.
     let (nonlinear, linear) = x.split_at(N);
-    // Evaluate the nonlinear part into the front of the buffers, then spread
-    // it to the full width from the back so nothing is overwritten early.
-    evaluate(&NonlinearPart::<E, L>(element), nonlinear, order, out)?;
     let a = element.linear_coefficients();
-    out.vars = k;
-    for c in 0..M {
-        out.values[c] += (0..L).map(|j| a[c][j] * linear[j]).sum::<f64>();
-    }
-    if order == DerivativeOrder::Hessian {
-        for c in (0..M).rev() {
-            for i in (0..k).rev() {
-                for j in (0..k).rev() {
-                    out.hessians[(c * k + i) * k + j] = if i < N && j < N {
-                        out.hessians[(c * N + i) * N + j]
-                    } else {
-                        0.0
-                    };
-                }
-            }
-        }
-    }
-    if order != DerivativeOrder::Value {
-        for c in (0..M).rev() {
-            for j in (0..k).rev() {
-                out.jacobian[c * k + j] = if j < N {
-                    out.jacobian[c * N + j]
-                } else {
-                    a[c][j - N]
-                };
-            }
-        }
-    }
-    out.check_finite(order)
+    evaluate_parts(
+        Nonlinear::<E, L>(element),
+        nonlinear,
+        &a,
+        linear,
+        order,
+        out,
+    )
 }
 
 #[cfg(test)]
+#[allow(clippy::needless_range_loop)]
 mod tests {
     use super::*;
 
@@ -474,5 +649,62 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Nonlinear in the variables `set` (coupled in a ring), linear in the rest.
+    struct Ring<const K: usize> {
+        set: Vec<usize>,
+    }
+    impl<const K: usize> ElementFn<K, 2> for Ring<K> {
+        fn eval<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D; K]) -> [D; 2] {
+            let s = self.set.len();
+            let mut ring = D::from(0.0);
+            for t in 0..s {
+                ring += (v[self.set[t]] * v[self.set[(t + 1) % s]]).sin();
+            }
+            let mut linear = D::from(0.0);
+            for (i, vi) in v.iter().enumerate() {
+                linear += *vi * (i as f64 + 1.0);
+            }
+            [ring + linear, v[self.set[0]].exp() - linear * 0.5]
+        }
+    }
+
+    /// Every route through `evaluate` (direct, probe then `Jet2<4>`,
+    /// `Jet2<8>` or `Jet2<K>`, nonlinear sets in any position) gives the
+    /// Hessians of an all-directions `Jet2<K>` evaluation.
+    fn check_ring<const K: usize>(set: &[usize]) {
+        let ring = Ring::<K> { set: set.to_vec() };
+        let x: [f64; K] = std::array::from_fn(|i| 0.1 + 0.37 * i as f64);
+        let mut out = ElementOutput::new(K, 2);
+        evaluate(&ring, &x, DerivativeOrder::Hessian, &mut out).unwrap();
+        let reference = ring.eval(&std::array::from_fn(|i| Jet2::<K>::variable(x[i], i)));
+        if K > DIRECT_SECOND_ORDER {
+            let mut sorted = set.to_vec();
+            sorted.sort();
+            assert_eq!(out.hessian_vars(), sorted, "K = {K}, set {set:?}");
+        }
+        for (c, r) in reference.iter().enumerate() {
+            assert_eq!(out.value(c), r.re);
+            for i in 0..K {
+                assert_eq!(out.jacobian(c, i), r.grad[i]);
+                for j in 0..K {
+                    let (got, want) = (out.hessian(c, i, j), r.hess[i][j]);
+                    assert!(
+                        (got - want).abs() <= 1e-14 * (1.0 + want.abs()),
+                        "K = {K}, set {set:?}: H{c}[{i}][{j}] = {got}, want {want}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn every_second_order_route_matches_a_full_jet() {
+        check_ring::<3>(&[0, 2]); // direct
+        check_ring::<8>(&[1, 4, 6]); // probe, Jet2<4>
+        check_ring::<8>(&[0, 1, 2, 3, 6, 7]); // probe, Jet2<8> = Jet2<K>
+        check_ring::<12>(&[11, 2, 5, 7, 9]); // probe, Jet2<8>
+        check_ring::<12>(&[0, 1, 2, 3, 4, 5, 6, 7, 8, 10]); // probe, Jet2<12>
     }
 }

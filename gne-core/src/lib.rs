@@ -5,6 +5,7 @@
 //!
 //! - [`element`]: cost terms and constraints as small vector functions,
 //!   differentiated with forward-mode dual numbers.
+//! - [`jet`]: the fast first- and second-order dual numbers behind it.
 //! - [`game`]: the game model, its KKT system with shared-multiplier weights,
 //!   equilibria and certificates.
 //! - [`mcp`]: mixed complementarity problems: bounds, `F`, sparse Jacobian.
@@ -14,6 +15,7 @@
 pub mod element;
 mod float;
 pub mod game;
+pub mod jet;
 pub mod mcp;
 pub mod solver;
 

@@ -342,9 +342,11 @@ fn start_outside_the_box_is_projected() {
 #[test]
 fn newton_converges_quadratically_near_a_regular_solution() {
     let mut problem = every_bound_type();
+    // Exact Newton: a fresh Jacobian at every iterate.
     let settings = SolverSettings {
         record_log: true,
         tolerance: 1e-14,
+        jacobian_reuse_ratio: None,
         ..Default::default()
     };
     let report = solve_with(&mut problem, &[1.2, 0.1, 1.9, 0.6, 0.7], settings);
@@ -362,5 +364,94 @@ fn newton_converges_quadratically_near_a_regular_solution() {
             .iter()
             .skip(1)
             .all(|r| r.step == StepKind::Newton)
+    );
+}
+
+/// With Jacobian reuse (the default) the same solve needs fewer Jacobians,
+/// still converges superlinearly (each step near the solution cuts the
+/// residual by at least 10x, the square root of the reuse ratio), and ends at the
+/// exact-Newton solution.
+#[test]
+fn jacobian_reuse_saves_jacobians_and_keeps_fast_convergence() {
+    let start = [1.2, 0.1, 1.9, 0.6, 0.7];
+    let exact = solve_with(
+        &mut every_bound_type(),
+        &start,
+        SolverSettings {
+            tolerance: 1e-14,
+            jacobian_reuse_ratio: None,
+            ..Default::default()
+        },
+    );
+    let reuse = solve_with(
+        &mut every_bound_type(),
+        &start,
+        SolverSettings {
+            tolerance: 1e-14,
+            record_log: true,
+            ..Default::default()
+        },
+    );
+    assert!(exact.is_solved() && reuse.is_solved());
+    assert_eq!(exact.jacobian_evaluations, exact.iterations + 1);
+    assert!(
+        reuse.jacobian_evaluations < reuse.iterations + 1,
+        "{} Jacobians for {} iterations",
+        reuse.jacobian_evaluations,
+        reuse.iterations
+    );
+    for (a, b) in reuse.z.iter().zip(&exact.z) {
+        assert!((a - b).abs() < 1e-12);
+    }
+    let residuals: Vec<f64> = reuse.log.iter().map(|r| r.residual).collect();
+    for w in residuals.windows(2) {
+        if w[0] < 1e-3 && w[1] > 1e-13 {
+            assert!(w[1] <= 0.1 * w[0], "residuals {residuals:?}");
+        }
+    }
+}
+
+/// A stale Jacobian that stops being good enough is replaced: on a problem
+/// whose Jacobian changes fast (`F = z^3 - 8`, `J = 3 z^2`) from far away,
+/// the solve ends at the root in about as many iterations as exact Newton.
+#[test]
+fn stale_jacobians_fall_back_to_fresh_ones() {
+    let mut problem = ClosureMcp::new(
+        vec![f64::NEG_INFINITY],
+        vec![f64::INFINITY],
+        JacobianPattern::dense(1),
+        |z: &[f64], f: &mut [f64]| f[0] = z[0].powi(3) - 8.0,
+        |z: &[f64], j: &mut [f64]| j[0] = 3.0 * z[0] * z[0],
+    )
+    .unwrap();
+    let report = solve_with(
+        &mut problem,
+        &[9.0],
+        SolverSettings {
+            record_log: true,
+            ..Default::default()
+        },
+    );
+    assert!(report.is_solved(), "{:?}", report.status);
+    assert!((report.z[0] - 2.0).abs() < 1e-8);
+    let mut exact_problem = ClosureMcp::new(
+        vec![f64::NEG_INFINITY],
+        vec![f64::INFINITY],
+        JacobianPattern::dense(1),
+        |z: &[f64], f: &mut [f64]| f[0] = z[0].powi(3) - 8.0,
+        |z: &[f64], j: &mut [f64]| j[0] = 3.0 * z[0] * z[0],
+    )
+    .unwrap();
+    let exact = solve_with(
+        &mut exact_problem,
+        &[9.0],
+        SolverSettings {
+            jacobian_reuse_ratio: None,
+            ..Default::default()
+        },
+    );
+    assert!(
+        report.iterations <= exact.iterations + 2,
+        "{report:?} vs {exact:?}"
     );
 }

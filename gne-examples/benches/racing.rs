@@ -7,7 +7,8 @@
 //! `cargo bench -p gne-examples --bench racing`
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use gne_core::game::{GameSolver, SharedWeights, Start};
+use gne_core::game::{GameSolver, KktSystem, SharedWeights, Start};
+use gne_core::mcp::Mcp;
 use gne_examples::bicycle::simulate;
 use gne_examples::racing::RacingGame;
 use gne_examples::racing::plan::{shifted_start, zero_input_rollout};
@@ -82,5 +83,33 @@ fn warm_shifted(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, cold, warm_shifted);
+/// One evaluation of `F` and the full KKT Jacobian of the straight
+/// instance at its solution (what CasADi's generated code does in
+/// `shared/bench/casadi_racing_kkt.py`).
+fn kkt_jacobian(c: &mut Criterion) {
+    let mut group = c.benchmark_group("racing");
+    for n in [10, 80] {
+        let (mut solver, weights, rollout) = instance(n);
+        let eq = solver
+            .solve(&weights, Start::Primal(&rollout))
+            .expect("solve");
+        assert!(eq.is_solved());
+        let structure = solver.structure().expect("valid game").clone();
+        let mut kkt = KktSystem::full(solver.game(), &structure, &weights).expect("kkt");
+        let z = eq.report.z.clone();
+        let mut f = vec![0.0; kkt.dim()];
+        let mut jac = vec![0.0; kkt.pattern().nnz()];
+        group.bench_function(
+            BenchmarkId::from_parameter(format!("kkt_jacobian_n{n}")),
+            |b| b.iter(|| kkt.residual_and_jacobian(&z, &mut f, &mut jac)),
+        );
+        group.bench_function(
+            BenchmarkId::from_parameter(format!("kkt_residual_n{n}")),
+            |b| b.iter(|| kkt.residual(&z, &mut f)),
+        );
+    }
+    group.finish();
+}
+
+criterion_group!(benches, cold, warm_shifted, kkt_jacobian);
 criterion_main!(benches);

@@ -83,6 +83,8 @@ pub(crate) struct KktAssembly<K> {
     x_full: Vec<f64>,
     x_local: Vec<f64>,
     out: ElementOutput,
+    /// One multiplier-weighted Hessian row, summed over an element's outputs.
+    hess_row: Vec<f64>,
     last_error: Option<(usize, usize)>,
 }
 
@@ -255,6 +257,7 @@ impl<K: Clone> KktAssembly<K> {
             x_full: vec![0.0; n],
             x_local: vec![0.0; max_vars],
             out: ElementOutput::new(max_vars, max_outputs),
+            hess_row: vec![0.0; max_vars],
             last_error: None,
             layout,
         };
@@ -279,6 +282,7 @@ impl<K: Clone> KktAssembly<K> {
             x_full: Vec::new(),
             x_local: Vec::new(),
             out: ElementOutput::new(0, 0),
+            hess_row: Vec::new(),
             last_error: None,
         }
     }
@@ -377,9 +381,16 @@ impl<K: Clone> KktAssembly<K> {
             }
             let out = &self.out;
             match jac.as_deref_mut() {
-                Some(jac) => {
-                    scatter_with_jacobian(plan, out, z, &self.weights, self.num_shared, f, jac)
-                }
+                Some(jac) => scatter_with_jacobian(
+                    plan,
+                    out,
+                    z,
+                    &self.weights,
+                    self.num_shared,
+                    &mut self.hess_row,
+                    f,
+                    jac,
+                ),
                 None => scatter_residual(plan, out, z, &self.weights, self.num_shared, f),
             }
         }
@@ -476,32 +487,39 @@ fn scatter_residual<K>(
 /// Adds one evaluated element (second derivatives) to `F` and its
 /// Jacobian: as [`scatter_residual`], plus the constraint gradients to the
 /// multiplier rows and columns and the (multiplier-weighted) Hessians to
-/// the primal block. Contributions are added in the same order as entry by
-/// entry, output by output.
+/// the primal block. Only the element's nonlinear variables
+/// ([`ElementOutput::hessian_vars`]) have second derivatives; for each of their rows the
+/// weighted sum over outputs is formed in `hess_row` first and scattered
+/// once (a dynamics element has 6 outputs: 6x fewer scattered adds).
+#[allow(clippy::too_many_arguments)]
 fn scatter_with_jacobian<K>(
     plan: &ElementPlan<K>,
     out: &ElementOutput,
     z: &[f64],
     weights: &[f64],
     num_shared: usize,
+    hess_row: &mut [f64],
     f: &mut [f64],
     jac: &mut [f64],
 ) {
     let k = plan.vars.len();
+    let nonlinear = out.hessian_vars();
+    let s = nonlinear.len();
     if plan.role == Role::Cost {
-        for (a, (&r, slots)) in plan
-            .holder_z
-            .iter()
-            .zip(plan.hess_slots.chunks_exact(k))
-            .enumerate()
-        {
-            if r == NONE {
+        for (a, &r) in plan.holder_z.iter().enumerate() {
+            if r != NONE {
+                f[r] += out.jacobian(0, a);
+            }
+        }
+        let h = out.hessian_block(0);
+        for (p, &a) in nonlinear.iter().enumerate() {
+            if plan.holder_z[a] == NONE {
                 continue;
             }
-            f[r] += out.jacobian(0, a);
-            for (b, &s) in slots.iter().enumerate() {
-                if s != NONE {
-                    jac[s] += out.hessian(0, a, b);
+            for (&b, &v) in nonlinear.iter().zip(&h[p * s..(p + 1) * s]) {
+                let slot = plan.hess_slots[a * k + b];
+                if slot != NONE {
+                    jac[slot] += v;
                 }
             }
         }
@@ -516,19 +534,13 @@ fn scatter_with_jacobian<K>(
         let mrow = plan.first_mult + c;
         let y = z[mrow];
         f[mrow] = sign * out.value(c);
-        for (b, &s) in plan.row_slots[c * k..(c + 1) * k].iter().enumerate() {
-            if s != NONE {
-                jac[s] += sign * out.jacobian(c, b);
+        for (b, &slot) in plan.row_slots[c * k..(c + 1) * k].iter().enumerate() {
+            if slot != NONE {
+                jac[slot] += sign * out.jacobian(c, b);
             }
         }
         let col_slots = &plan.col_slots[c * k..(c + 1) * k];
-        for (a, ((&r, &col), slots)) in plan
-            .holder_z
-            .iter()
-            .zip(col_slots)
-            .zip(plan.hess_slots.chunks_exact(k))
-            .enumerate()
-        {
+        for (a, (&r, &col)) in plan.holder_z.iter().zip(col_slots).enumerate() {
             if r == NONE {
                 continue;
             }
@@ -536,11 +548,27 @@ fn scatter_with_jacobian<K>(
             let g = out.jacobian(c, a);
             f[r] += w * y * g;
             jac[col] += w * g;
-            let wy = w * y;
-            for (b, &s) in slots.iter().enumerate() {
-                if s != NONE {
-                    jac[s] += wy * out.hessian(c, a, b);
-                }
+        }
+    }
+    let acc = &mut hess_row[..s];
+    for (p, &a) in nonlinear.iter().enumerate() {
+        if plan.holder_z[a] == NONE {
+            continue;
+        }
+        acc.fill(0.0);
+        for c in 0..plan.outputs {
+            let wy = weight(plan, weights, num_shared, a, c) * z[plan.first_mult + c];
+            for (t, &v) in acc
+                .iter_mut()
+                .zip(&out.hessian_block(c)[p * s..(p + 1) * s])
+            {
+                *t += wy * v;
+            }
+        }
+        for (&b, &v) in nonlinear.iter().zip(acc.iter()) {
+            let slot = plan.hess_slots[a * k + b];
+            if slot != NONE {
+                jac[slot] += v;
             }
         }
     }

@@ -226,6 +226,9 @@ impl Solver {
 
         let mut mu = 0.0f64;
         let mut last_step_full_newton = false;
+        // Iterations since the Jacobian in `w.jac` was evaluated (at `w.z`
+        // when 0). Only `jacobian_reuse_ratio` makes it positive.
+        let mut jacobian_age = 0usize;
         let status = loop {
             // The natural residual decides, even if the merit overflowed or
             // the Jacobian (no longer needed) is not finite.
@@ -321,7 +324,20 @@ impl Solver {
                 0.0
             };
 
-            let try_jacobian_first = last_step_full_newton && step_kind == StepKind::Newton;
+            if jacobian_age > 0 && step_kind != StepKind::Newton {
+                // The stale Jacobian gave no Newton step: evaluate it here
+                // and redo the iteration.
+                refresh_jacobian(problem, ncp, w, &mut counts, &mut merit);
+                jacobian_ok = all_finite(&w.jac);
+                jacobian_age = 0;
+                w.merit_history.pop();
+                continue;
+            }
+            // With reuse on, the Jacobian is evaluated after a step only if
+            // the step turns out not to qualify for reuse.
+            let try_jacobian_first = last_step_full_newton
+                && step_kind == StepKind::Newton
+                && settings.jacobian_reuse_ratio.is_none();
             let first_min_step = if step_kind == StepKind::Newton {
                 settings.newton_min_step_length
             } else {
@@ -337,6 +353,18 @@ impl Solver {
                 try_jacobian_first,
                 &mut counts,
             );
+            let reuse_failed = jacobian_age > 0
+                && match outcome {
+                    LineSearch::Accepted { step, .. } => step < 1.0,
+                    LineSearch::Failed { .. } => true,
+                };
+            if reuse_failed {
+                refresh_jacobian(problem, ncp, w, &mut counts, &mut merit);
+                jacobian_ok = all_finite(&w.jac);
+                jacobian_age = 0;
+                w.merit_history.pop();
+                continue;
+            }
             if matches!(outcome, LineSearch::Failed { .. }) && step_kind == StepKind::Newton {
                 // A Newton step that only works when very short is a poor
                 // direction (often near a kink of the merit): try the gradient.
@@ -374,6 +402,7 @@ impl Solver {
                     used_mu = 0.0;
                 }
             }
+            let previous_merit = merit;
             let (step, trials, jacobian_done) = match outcome {
                 LineSearch::Accepted {
                     step,
@@ -394,12 +423,20 @@ impl Solver {
             std::mem::swap(&mut w.z, &mut w.z_trial);
             std::mem::swap(&mut w.f, &mut w.f_trial);
             std::mem::swap(&mut w.phi, &mut w.phi_trial);
-            if !jacobian_done {
-                problem.residual_and_jacobian(&w.z, &mut w.f, &mut w.jac);
-                counts.residuals += 1;
-                counts.jacobians += 1;
-                // F is recomputed with the Jacobian; keep Phi consistent with it.
-                merit = fischer::evaluate_phi(ncp, &w.bounds, &w.z, &w.f, &mut w.phi);
+            let reuse = !jacobian_done
+                && step_kind == StepKind::Newton
+                && step == 1.0
+                && jacobian_age < settings.max_jacobian_reuse
+                && settings
+                    .jacobian_reuse_ratio
+                    .is_some_and(|r| merit <= r * previous_merit);
+            if jacobian_done {
+                jacobian_age = 0;
+            } else if reuse {
+                jacobian_age += 1;
+            } else {
+                refresh_jacobian(problem, ncp, w, &mut counts, &mut merit);
+                jacobian_age = 0;
             }
             jacobian_ok = all_finite(&w.jac);
             counts.iterations += 1;
@@ -471,6 +508,22 @@ impl Solver {
         }
         Ok(())
     }
+}
+
+/// Evaluates `F` and the Jacobian at `w.z` and recomputes `Phi` and the
+/// merit from that `F`.
+fn refresh_jacobian<P: Mcp + ?Sized>(
+    problem: &mut P,
+    ncp: NcpFunction,
+    w: &mut Workspace,
+    counts: &mut Counts,
+    merit: &mut f64,
+) {
+    problem.residual_and_jacobian(&w.z, &mut w.f, &mut w.jac);
+    counts.residuals += 1;
+    counts.jacobians += 1;
+    // F is recomputed with the Jacobian; keep Phi consistent with it.
+    *merit = fischer::evaluate_phi(ncp, &w.bounds, &w.z, &w.f, &mut w.phi);
 }
 
 /// Remembers the last `memory` merits (a small ring kept in order).
