@@ -315,6 +315,42 @@ fn report_serialises_with_snake_case_status_and_seconds() {
         SolveStatus::NonFiniteEvaluation.to_string(),
         "non_finite_evaluation"
     );
+    assert_eq!(
+        serde_json::to_value(SolveStatus::Stalled).unwrap(),
+        "stalled"
+    );
+    assert_eq!(SolveStatus::Stalled.to_string(), "stalled");
+}
+
+#[test]
+fn stall_settings_are_validated_and_zero_disables_stall_detection() {
+    for bad in [
+        SolverSettings {
+            stall_step: 0.0,
+            ..Default::default()
+        },
+        SolverSettings {
+            stall_decrease: 1.0,
+            ..Default::default()
+        },
+        SolverSettings {
+            jacobian_reuse_ratio: Some(1.5),
+            ..Default::default()
+        },
+    ] {
+        assert!(matches!(
+            bad.validate(),
+            Err(SolverError::InvalidSettings { .. })
+        ));
+    }
+    assert!(
+        SolverSettings {
+            stall_iterations: 0,
+            ..Default::default()
+        }
+        .validate()
+        .is_ok()
+    );
 }
 
 /// Regression: `(z - F).max(l)` is `l` for `F = NaN`, so a variable at its

@@ -9,7 +9,7 @@
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use gne_core::game::{GameSolver, KktSystem, SharedWeights, Start};
 use gne_core::mcp::Mcp;
-use gne_examples::bicycle::simulate;
+use gne_examples::bicycle::{initial_state, simulate};
 use gne_examples::racing::RacingGame;
 use gne_examples::racing::plan::{shifted_start, zero_input_rollout};
 use gne_examples::racing::sweep::qualitative_initial_states;
@@ -21,6 +21,15 @@ const V_MAX: [f64; 2] = [2.85, 3.0];
 fn instance(n: usize) -> (GameSolver<RacingGame>, SharedWeights, Vec<f64>) {
     let track = Track::straight();
     let init = qualitative_initial_states(&track);
+    instance_on(track, init, n)
+}
+
+/// Solver, normalized weights and zero-input rollout of a racing game.
+fn instance_on(
+    track: Track,
+    init: [[f64; 6]; 2],
+    n: usize,
+) -> (GameSolver<RacingGame>, SharedWeights, Vec<f64>) {
     let mut solver = GameSolver::new(RacingGame::new(track, init, V_MAX, n));
     let structure = solver.structure().expect("valid game").clone();
     let weights = SharedWeights::normalized(&structure);
@@ -30,6 +39,38 @@ fn instance(n: usize) -> (GameSolver<RacingGame>, SharedWeights, Vec<f64>) {
         structure.num_vars(),
     );
     (solver, weights, rollout)
+}
+
+/// Solves cold, applies both cars' first inputs on the plant for one period
+/// and returns the full start shifted from that solution: the closed loop's
+/// warm solve.
+fn shifted_instance(
+    solver: &mut GameSolver<RacingGame>,
+    weights: &SharedWeights,
+    rollout: &[f64],
+) -> Vec<f64> {
+    let first = solver
+        .solve(weights, Start::Primal(rollout))
+        .expect("solve");
+    assert!(first.is_solved());
+    let game = solver.game();
+    let track = game.track.clone();
+    let mut next = game.init;
+    for (car, state) in next.iter_mut().enumerate() {
+        let u = first
+            .blocks
+            .iter()
+            .find(|b| b.player == car && b.name == "u")
+            .and_then(|b| b.index(0, 0))
+            .map(|i| [first.x[i], first.x[i + 1]])
+            .expect("inputs");
+        *state = simulate(&track, *state, u, 0.1, 10);
+    }
+    solver.game_mut().init = next;
+    let start = shifted_start(&solver.game().model(), &first);
+    let check = solver.solve(weights, Start::Full(&start)).expect("solve");
+    assert!(check.is_solved());
+    start
 }
 
 fn cold(c: &mut Criterion) {
@@ -56,29 +97,24 @@ fn cold(c: &mut Criterion) {
 
 fn warm_shifted(c: &mut Criterion) {
     let (mut solver, weights, rollout) = instance(10);
-    let first = solver
-        .solve(&weights, Start::Primal(&rollout))
-        .expect("solve");
-    assert!(first.is_solved());
-    // One closed-loop period: both cars apply their first input on the plant.
-    let game = solver.game();
-    let track = game.track.clone();
-    let mut next = game.init;
-    for (car, state) in next.iter_mut().enumerate() {
-        let u = first
-            .blocks
-            .iter()
-            .find(|b| b.player == car && b.name == "u")
-            .and_then(|b| b.index(0, 0))
-            .map(|i| [first.x[i], first.x[i + 1]])
-            .expect("inputs");
-        *state = simulate(&track, *state, u, 0.1, 10);
-    }
-    solver.game_mut().init = next;
-    let start = shifted_start(&solver.game().model(), &first);
-    let check = solver.solve(&weights, Start::Full(&start)).expect("solve");
-    assert!(check.is_solved());
+    let start = shifted_instance(&mut solver, &weights, &rollout);
     c.bench_function("racing/straight_n10_warm_shifted", |b| {
+        b.iter(|| solver.solve(&weights, Start::Full(&start)).expect("solve"))
+    });
+}
+
+/// The study's solve: both cars on the L-track, the horizon crossing the
+/// first join (straight into the arc at s = 2.251), warm from the shifted
+/// plan after one plant period.
+fn ltrack_closed_loop(c: &mut Criterion) {
+    let track = Track::l_track();
+    let init = [
+        initial_state(&track, 1.7, 0.0, 1.5),
+        initial_state(&track, 1.2, 0.1, 1.8),
+    ];
+    let (mut solver, weights, rollout) = instance_on(track, init, 10);
+    let start = shifted_instance(&mut solver, &weights, &rollout);
+    c.bench_function("racing/ltrack_n10_closed_loop", |b| {
         b.iter(|| solver.solve(&weights, Start::Full(&start)).expect("solve"))
     });
 }
@@ -111,5 +147,11 @@ fn kkt_jacobian(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, cold, warm_shifted, kkt_jacobian);
+criterion_group!(
+    benches,
+    cold,
+    warm_shifted,
+    ltrack_closed_loop,
+    kkt_jacobian
+);
 criterion_main!(benches);

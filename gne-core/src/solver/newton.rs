@@ -229,6 +229,7 @@ impl Solver {
         // Iterations since the Jacobian in `w.jac` was evaluated (at `w.z`
         // when 0). Only `jacobian_reuse_ratio` makes it positive.
         let mut jacobian_age = 0usize;
+        let mut stall = StallWatch::new(merit);
         let status = loop {
             // The natural residual decides, even if the merit overflowed or
             // the Jacobian (no longer needed) is not finite.
@@ -442,6 +443,7 @@ impl Solver {
             counts.iterations += 1;
             last_step_full_newton = step_kind == StepKind::Newton && step == 1.0;
             residual = natural_residual(&w.bounds.lower, &w.bounds.upper, &w.z, &w.f);
+            let stalled = residual > settings.tolerance && stall.stalled(step, merit, &settings);
             if settings.record_log {
                 log.push(IterationRecord {
                     iteration: counts.iterations,
@@ -452,6 +454,9 @@ impl Solver {
                     step: step_kind,
                     line_search_trials: trials,
                 });
+            }
+            if stalled {
+                break SolveStatus::Stalled;
             }
         };
         debug_assert_eq!(w.z.len(), n);
@@ -507,6 +512,42 @@ impl Solver {
             return Err(SolverError::NonFiniteStart { index, value });
         }
         Ok(())
+    }
+}
+
+/// Watches for runs of short steps that leave the merit where it was
+/// (see [`SolverSettings::stall_iterations`]).
+struct StallWatch {
+    short_steps: usize,
+    merit_at_start: f64,
+}
+
+impl StallWatch {
+    fn new(merit: f64) -> Self {
+        Self {
+            short_steps: 0,
+            merit_at_start: merit,
+        }
+    }
+
+    /// Records an accepted step; `true` once the run of short steps is
+    /// `stall_iterations` long and the merit fell by less than
+    /// `stall_decrease` over it.
+    fn stalled(&mut self, step: f64, merit: f64, settings: &SolverSettings) -> bool {
+        if settings.stall_iterations == 0 || step >= settings.stall_step {
+            self.short_steps = 0;
+            self.merit_at_start = merit;
+            return false;
+        }
+        self.short_steps += 1;
+        if self.short_steps < settings.stall_iterations {
+            return false;
+        }
+        let stalled = !(merit < (1.0 - settings.stall_decrease) * self.merit_at_start);
+        // Progress was made: watch the next run from here.
+        self.short_steps = 0;
+        self.merit_at_start = merit;
+        stalled
     }
 }
 

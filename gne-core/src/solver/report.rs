@@ -17,6 +17,14 @@ pub enum SolveStatus {
     /// of the merit function: the method stalled (typically near a local
     /// minimiser of the merit function that is not a solution).
     LineSearchFailed,
+    /// Steps stayed short and the merit did not move: over
+    /// [`stall_iterations`](super::SolverSettings::stall_iterations)
+    /// consecutive iterations every step was shorter than
+    /// [`stall_step`](super::SolverSettings::stall_step) and the merit fell by
+    /// less than [`stall_decrease`](super::SolverSettings::stall_decrease) of
+    /// its value. Ends an attempt that would otherwise run out the iteration
+    /// budget creeping along a flat merit.
+    Stalled,
     /// `F` or its Jacobian returned NaN or an infinity at an iterate (or at
     /// every trial point of a line search).
     NonFiniteEvaluation,
@@ -30,6 +38,7 @@ impl SolveStatus {
             SolveStatus::IterationLimit => "iteration_limit",
             SolveStatus::TimeLimit => "time_limit",
             SolveStatus::LineSearchFailed => "line_search_failed",
+            SolveStatus::Stalled => "stalled",
             SolveStatus::NonFiniteEvaluation => "non_finite_evaluation",
         }
     }

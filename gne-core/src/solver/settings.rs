@@ -138,6 +138,15 @@ pub struct SolverSettings {
     /// At most this many consecutive iterations reuse one Jacobian.
     /// Default `4`.
     pub max_jacobian_reuse: usize,
+    /// Stall detection: this many consecutive iterations with steps shorter
+    /// than `stall_step` and a merit decrease below `stall_decrease` (as a
+    /// fraction) end the solve as [`Stalled`](super::SolveStatus::Stalled).
+    /// `0` disables it. Default `10`.
+    pub stall_iterations: usize,
+    /// See `stall_iterations`. Default `1e-3`.
+    pub stall_step: f64,
+    /// See `stall_iterations`. Default `0.1`.
+    pub stall_decrease: f64,
     /// Keep an [`IterationRecord`](super::IterationRecord) per iteration in
     /// [`SolveReport::log`](super::SolveReport::log). Default `false`.
     pub record_log: bool,
@@ -168,6 +177,9 @@ impl Default for SolverSettings {
             supernodal_lu: false,
             jacobian_reuse_ratio: Some(0.01),
             max_jacobian_reuse: 4,
+            stall_iterations: 10,
+            stall_step: 1e-3,
+            stall_decrease: 0.1,
             record_log: false,
         }
     }
@@ -191,6 +203,12 @@ impl SolverSettings {
             && !(r > 0.0 && r < 1.0)
         {
             return bad("jacobian_reuse_ratio", r, "in (0, 1)");
+        }
+        if !(self.stall_step > 0.0 && self.stall_step <= 1.0) {
+            return bad("stall_step", self.stall_step, "in (0, 1]");
+        }
+        if !(self.stall_decrease > 0.0 && self.stall_decrease < 1.0) {
+            return bad("stall_decrease", self.stall_decrease, "in (0, 1)");
         }
         if !positive(self.tolerance) {
             return bad("tolerance", self.tolerance, "a finite number > 0");
