@@ -124,7 +124,7 @@ impl Mcp for Obstacle {
 }
 
 /// An MCP with the structure of a two-player dynamic game's KKT system
-/// (horizon 10, 6 states, 2 inputs per player and stage, one shared
+/// (horizon `N`, by default 10; 6 states, 2 inputs per player and stage, one shared
 /// inequality per stage): per player and stage the stationarity rows of the
 /// states (dense 6x6 Hessian block, dynamics multipliers, the shared
 /// constraint's gradient and a coupling to the other player's position) and
@@ -146,17 +146,18 @@ struct RacingShaped {
 }
 
 impl RacingShaped {
-    fn new() -> Self {
+    /// The instance with horizon `horizon` (stages).
+    fn new(horizon: usize) -> Self {
         const PLAYERS: usize = 2;
-        const N: usize = 10;
+        let stages = horizon;
         const NX: usize = 6;
         const NU: usize = 2;
         let per_stage = NX + NU + NX;
-        let n = PLAYERS * N * per_stage + N;
-        let x = |p: usize, k: usize, a: usize| (p * N + k) * per_stage + a;
-        let u = |p: usize, k: usize, a: usize| (p * N + k) * per_stage + NX + a;
-        let lam = |p: usize, k: usize, a: usize| (p * N + k) * per_stage + NX + NU + a;
-        let sigma = |k: usize| PLAYERS * N * per_stage + k;
+        let n = PLAYERS * stages * per_stage + stages;
+        let x = |p: usize, k: usize, a: usize| (p * stages + k) * per_stage + a;
+        let u = |p: usize, k: usize, a: usize| (p * stages + k) * per_stage + NX + a;
+        let lam = |p: usize, k: usize, a: usize| (p * stages + k) * per_stage + NX + NU + a;
+        let sigma = |k: usize| PLAYERS * stages * per_stage + k;
         // Deterministic pseudo-random values in [-1, 1].
         let mut seed = 0x2545_f491_4f6c_dd1du64;
         let mut rnd = move || {
@@ -173,7 +174,7 @@ impl RacingShaped {
         let mut lower = vec![f64::NEG_INFINITY; n];
         let mut upper = vec![f64::INFINITY; n];
         for p in 0..PLAYERS {
-            for k in 0..N {
+            for k in 0..stages {
                 // Hessian of the state cost: a dense 6x6 positive definite block.
                 for a in 0..NX {
                     for b in 0..NX {
@@ -228,7 +229,7 @@ impl RacingShaped {
                 (lower[u(p, k, 1)], upper[u(p, k, 1)]) = (-0.436, 0.436);
             }
         }
-        for k in 0..N {
+        for k in 0..stages {
             lower[sigma(k)] = 0.0;
         }
         triplets.retain(|t| t.2 != 0.0);
@@ -241,7 +242,7 @@ impl RacingShaped {
         let mut cubic = vec![0.0; n];
         let mut q = vec![0.0; n];
         for i in 0..n {
-            let primal = i < PLAYERS * N * per_stage && (i % per_stage) < NX + NU;
+            let primal = i < PLAYERS * stages * per_stage && (i % per_stage) < NX + NU;
             if primal && pattern.position(i, i).is_some() {
                 cubic[i] = 0.5 * (1.0 + rnd());
             }
@@ -362,7 +363,7 @@ fn obstacle(c: &mut Criterion) {
 
 fn racing_shaped(c: &mut Criterion) {
     let mut group = c.benchmark_group("racing_shaped");
-    let mut problem = RacingShaped::new();
+    let mut problem = RacingShaped::new(10);
     let n = problem.dim();
     let z0 = vec![0.0; n];
     let mut solver = Solver::new(problem.pattern(), SolverSettings::default()).unwrap();
@@ -505,5 +506,104 @@ fn tiny_linear_algebra(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, obstacle, racing_shaped, tiny_linear_algebra);
+/// Records every point where a solve evaluates the Jacobian, to replay the
+/// Newton matrices of that solve.
+struct Recorder<'a, P: Mcp> {
+    inner: &'a mut P,
+    points: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)>,
+}
+
+impl<P: Mcp> Mcp for Recorder<'_, P> {
+    fn dim(&self) -> usize {
+        self.inner.dim()
+    }
+    fn lower(&self) -> &[f64] {
+        self.inner.lower()
+    }
+    fn upper(&self) -> &[f64] {
+        self.inner.upper()
+    }
+    fn pattern(&self) -> &JacobianPattern {
+        self.inner.pattern()
+    }
+    fn residual(&mut self, z: &[f64], f: &mut [f64]) {
+        self.inner.residual(z, f)
+    }
+    fn residual_and_jacobian(&mut self, z: &[f64], f: &mut [f64], jac: &mut [f64]) {
+        self.inner.residual_and_jacobian(z, f, jac);
+        self.points.push((z.to_vec(), f.to_vec(), jac.to_vec()));
+    }
+}
+
+/// One factorization and solve of the Newton matrix (through the
+/// `bench_hook`), on the matrices of a cold solve of the racing-shaped MCP
+/// at horizons 10 to 80, cycling through the solve's iterates so that
+/// rejected pivot sequences are counted as often as the solve meets them.
+fn newton_lu(c: &mut Criterion) {
+    use gne_core::solver::bench_hook::NewtonBench;
+    use std::time::{Duration, Instant};
+
+    let mut group = c.benchmark_group("newton_lu");
+    for horizon in [10, 20, 40, 80] {
+        let mut problem = RacingShaped::new(horizon);
+        let n = problem.dim();
+        let z0 = vec![0.0; n];
+        let pattern = problem.pattern().clone();
+        let mut solver = Solver::new(&pattern, SolverSettings::default()).unwrap();
+        let mut recorder = Recorder {
+            inner: &mut problem,
+            points: Vec::new(),
+        };
+        // The synthetic instance need not be solvable at every horizon (at
+        // N = 80 it hits the iteration limit); its iterates still give
+        // Newton matrices of the right shape.
+        solver.solve(&mut recorder, &z0).unwrap();
+        let mut points = recorder.points;
+        points.truncate(40);
+        let mut bench = NewtonBench::new(&pattern, problem.lower(), problem.upper()).unwrap();
+        bench.scale_rows(&points[0].2);
+        let mut rhs = vec![0.0; n];
+        let run = |bench: &mut NewtonBench, k: usize, rhs: &mut [f64]| -> (Duration, bool) {
+            let (z, f, jac) = &points[k % points.len()];
+            bench.assemble(z, f, jac, 0.0);
+            for (x, &fi) in rhs.iter_mut().zip(f) {
+                *x = -fi;
+            }
+            let start = Instant::now();
+            let reused = bench.factor_and_solve(rhs).expect("nonsingular");
+            (start.elapsed(), reused)
+        };
+        let reused = (0..2 * points.len())
+            .filter(|&k| run(&mut bench, k, &mut rhs).1)
+            .count();
+        eprintln!(
+            "newton_lu N = {horizon}: n = {n}, nnz(J) = {}, {} iterates, factor nnz = {}, multiply-adds = {}, reused pivots {reused} of {}",
+            pattern.nnz(),
+            points.len(),
+            bench.factor_nnz(),
+            bench.multiply_adds(),
+            2 * points.len(),
+        );
+        group.bench_function(BenchmarkId::new("factor_and_solve", horizon), |b| {
+            let mut k = 0;
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                for _ in 0..iters {
+                    total += run(&mut bench, k, &mut rhs).0;
+                    k += 1;
+                }
+                total
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    obstacle,
+    racing_shaped,
+    tiny_linear_algebra,
+    newton_lu
+);
 criterion_main!(benches);

@@ -4,16 +4,13 @@
 
 use faer::dyn_stack::StackReq;
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::perm::PermRef;
 use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::linalg::lu::simplicial::{
-    SimplicialLu, factorize_simplicial_numeric_lu, factorize_simplicial_numeric_lu_scratch,
-};
 use faer::sparse::linalg::lu::{LuSymbolicParams, NumericLu, SymbolicLu, factorize_symbolic_lu};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par};
 
 use super::SolverError;
+use super::pivoting::PivotingLu;
 use super::refactor::StaticLu;
 use crate::float::max_abs;
 use crate::mcp::JacobianPattern;
@@ -33,7 +30,7 @@ pub(crate) enum LinearFailure {
 pub(crate) enum Factorization {
     /// Reused the previous pivot sequence ([`StaticLu::refactor`]).
     Refactored,
-    /// A new pivoting factorization by faer.
+    /// A new pivoting factorization ([`PivotingLu`]).
     Pivoted,
 }
 
@@ -61,8 +58,9 @@ struct Supernodal {
 ///
 /// The fill-reducing column order (COLAMD) is computed once, here. Each
 /// numeric factorization first tries the previous pivot sequence
-/// ([`StaticLu`]); when a pivot is too small or the solve is inaccurate, faer's
-/// simplicial LU with partial pivoting chooses a new row order.
+/// ([`StaticLu`]); when a pivot is too small or the solve is inaccurate, a
+/// threshold partial pivoting LU ([`PivotingLu`]) chooses a new row order,
+/// keeping the old pivot rows wherever they are still acceptable.
 pub(crate) struct NewtonMatrix {
     n: usize,
     structure: SymbolicSparseColMat<usize>,
@@ -75,12 +73,10 @@ pub(crate) struct NewtonMatrix {
     jac_rows: Vec<usize>,
     /// Infinity norm of each row of the assembled matrix.
     row_norms: Vec<f64>,
-    col_perm_fwd: Vec<usize>,
-    col_perm_inv: Vec<usize>,
-    row_perm_fwd: Vec<usize>,
-    row_perm_inv: Vec<usize>,
-    pivoting: SimplicialLu<usize, f64>,
-    memory: MemBuffer,
+    /// Fill-reducing column order (COLAMD): column `order[j]` is eliminated
+    /// at step `j`.
+    order: Vec<usize>,
+    pivoting: PivotingLu,
     refactor: StaticLu,
     /// Set once the factors turn out dense (see [`SUPERNODAL_RATIO`]).
     supernodal: Option<Supernodal>,
@@ -137,25 +133,7 @@ impl NewtonMatrix {
         }
         let nnz = rows.len();
         let structure = SymbolicSparseColMat::new_checked(n, n, col_ptrs, None, rows);
-        let (col_perm_fwd, col_perm_inv) = if n == 0 {
-            (Vec::new(), Vec::new())
-        } else {
-            let params = LuSymbolicParams {
-                supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SIMPLICIAL,
-                ..Default::default()
-            };
-            let symbolic = factorize_symbolic_lu(structure.as_ref(), params).map_err(|e| {
-                SolverError::SymbolicAnalysis {
-                    message: format!("{e:?}"),
-                }
-            })?;
-            let (fwd, inv) = symbolic.col_perm().arrays();
-            (fwd.to_vec(), inv.to_vec())
-        };
-        let req = factorize_simplicial_numeric_lu_scratch::<usize, f64>(n, n);
-        let memory = MemBuffer::try_new(req).map_err(|_| SolverError::SymbolicAnalysis {
-            message: "out of memory for the LU workspace".into(),
-        })?;
+        let order = column_order(&structure)?;
         Ok(Self {
             n,
             structure,
@@ -164,12 +142,8 @@ impl NewtonMatrix {
             diagonal,
             jac_rows: jr.to_vec(),
             row_norms: vec![0.0; n],
-            col_perm_fwd,
-            col_perm_inv,
-            row_perm_fwd: vec![0; n],
-            row_perm_inv: vec![0; n],
-            pivoting: SimplicialLu::new(),
-            memory,
+            order,
+            pivoting: PivotingLu::with_dim(n, 4 * nnz),
             refactor: StaticLu::with_dim(n),
             supernodal: None,
             pivot_tolerance: 1e-6,
@@ -181,6 +155,25 @@ impl NewtonMatrix {
     /// Structural nonzeros of `H`.
     pub(crate) fn nnz(&self) -> usize {
         self.values.len()
+    }
+
+    /// Nonzeros of `L` and `U` of the current pivot sequence (0 before the
+    /// first factorization).
+    pub(crate) fn factor_nnz(&self) -> usize {
+        if self.refactor.is_loaded() {
+            self.refactor.factor_nnz()
+        } else {
+            0
+        }
+    }
+
+    /// Multiply-adds of one refactorization with the current pivot sequence.
+    pub(crate) fn multiply_adds(&self) -> usize {
+        if self.refactor.is_loaded() {
+            self.refactor.multiply_adds()
+        } else {
+            0
+        }
     }
 
     /// Writes `diag(alpha) + diag(beta) J + mu I` into the values.
@@ -253,36 +246,23 @@ impl NewtonMatrix {
         }
     }
 
-    /// A pivoting factorization by faer, whose pivot order and factor
-    /// patterns the refactorization then reuses.
+    /// A pivoting factorization, whose pivot order and factor patterns the
+    /// refactorization then reuses.
     fn pivot(&mut self) -> Result<(), LinearFailure> {
-        let matrix = SparseColMatRef::new(self.structure.as_ref(), &self.values);
-        let col_perm = PermRef::new_checked(&self.col_perm_fwd, &self.col_perm_inv, self.n);
-        factorize_simplicial_numeric_lu(
-            &mut self.row_perm_fwd,
-            &mut self.row_perm_inv,
-            &mut self.pivoting,
-            matrix,
-            col_perm,
-            MemStack::new(&mut self.memory),
-        )
-        .map_err(|_| LinearFailure::Singular)?;
-        let l = self.pivoting.l_factor_unsorted();
-        let u = self.pivoting.u_factor_unsorted();
+        let (cp, ri) = (self.structure.col_ptr(), self.structure.row_idx());
+        self.pivoting
+            .factor(cp, ri, &self.values, &self.order, PIVOT_PREFERENCE)
+            .map_err(|_| LinearFailure::Singular)?;
+        let p = &self.pivoting;
         self.refactor.load_structure(
-            &self.row_perm_inv,
-            &self.col_perm_fwd,
-            (l.symbolic().col_ptr(), l.symbolic().row_idx()),
-            (u.symbolic().col_ptr(), u.symbolic().row_idx()),
+            &p.row_step,
+            &self.order,
+            (&p.l_ptr, &p.l_row),
+            (&p.u_ptr, &p.u_row),
         );
-        // Same pivots as faer's: only an exactly zero (or non-finite) pivot fails.
+        // Same pivots: only an exactly zero (or non-finite) pivot fails.
         self.refactor
-            .refactor(
-                self.structure.col_ptr(),
-                self.structure.row_idx(),
-                &self.values,
-                0.0,
-            )
+            .refactor(cp, ri, &self.values, 0.0)
             .map_err(|_| LinearFailure::Singular)
     }
 
@@ -308,6 +288,33 @@ impl NewtonMatrix {
         }
         if scale == 0.0 { 0.0 } else { residual / scale }
     }
+}
+
+/// A pivoting factorization keeps a column's previous pivot row while it is
+/// at least this fraction of the largest candidate: the pivot sequence, its
+/// fill and the refactorization's acceptance then change little between
+/// factorizations (measured on the racing game at N = 10..80: 0.1 gave the
+/// least fill and the fewest rejected refactorizations among 1, 0.5, 0.1,
+/// 0.01; the backward-error check of each solve guards the accuracy).
+const PIVOT_PREFERENCE: f64 = 0.1;
+
+/// COLAMD (from faer's symbolic LU analysis): a column order whose LU fill
+/// under any row pivoting is bounded by the Cholesky factor of `H' H`,
+/// which for a stage-structured game grows linearly with the horizon.
+fn column_order(structure: &SymbolicSparseColMat<usize>) -> Result<Vec<usize>, SolverError> {
+    if structure.nrows() == 0 {
+        return Ok(Vec::new());
+    }
+    let params = LuSymbolicParams {
+        supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SIMPLICIAL,
+        ..Default::default()
+    };
+    let symbolic = factorize_symbolic_lu(structure.as_ref(), params).map_err(|e| {
+        SolverError::SymbolicAnalysis {
+            message: format!("{e:?}"),
+        }
+    })?;
+    Ok(symbolic.col_perm().arrays().0.to_vec())
 }
 
 impl Supernodal {

@@ -26,10 +26,13 @@
 //!
 //! Start with [`Solver::new`] and [`Solver::solve`]; see `docs/solver.md`.
 
+#[doc(hidden)]
+pub mod bench_hook;
 mod error;
 mod fischer;
 mod linear;
 mod newton;
+mod pivoting;
 mod refactor;
 mod report;
 mod settings;
