@@ -573,7 +573,7 @@ fn newton_lu(c: &mut Criterion) {
             let reused = bench.factor_and_solve(rhs).expect("nonsingular");
             (start.elapsed(), reused)
         };
-        let reused = (0..2 * points.len())
+        let reused = (0..4 * points.len())
             .filter(|&k| run(&mut bench, k, &mut rhs).1)
             .count();
         eprintln!(
@@ -582,7 +582,7 @@ fn newton_lu(c: &mut Criterion) {
             points.len(),
             bench.factor_nnz(),
             bench.multiply_adds(),
-            2 * points.len(),
+            4 * points.len(),
         );
         group.bench_function(BenchmarkId::new("factor_and_solve", horizon), |b| {
             let mut k = 0;

@@ -106,16 +106,19 @@ impl PivotingLu {
                 self.x[r] = v;
             }
             // Eliminate with the pivoted rows in topological order (reverse postorder).
+            let (x, row_step) = (self.x.as_mut_slice(), self.row_step.as_slice());
+            let (l_ptr, l_row, l_val) = (&self.l_ptr, &self.l_row, &self.l_val);
             for &r in self.reached.iter().rev() {
-                let k = self.row_step[r];
+                let k = row_step[r];
                 if k == UNPIVOTED {
                     continue;
                 }
-                let ukj = self.x[r];
+                let ukj = x[r];
                 self.u_row.push(k);
                 if ukj != 0.0 {
-                    for q in self.l_ptr[k]..self.l_ptr[k + 1] {
-                        self.x[self.l_row[q]] -= self.l_val[q] * ukj;
+                    let range = l_ptr[k]..l_ptr[k + 1];
+                    for (&i, &l) in l_row[range.clone()].iter().zip(&l_val[range]) {
+                        x[i] -= l * ukj;
                     }
                 }
             }

@@ -83,6 +83,11 @@ impl StaticLu {
             self.u_row[start..].sort_unstable();
             self.u_ptr.push(self.u_row.len());
         }
+        // The refactorization's unchecked inner loop relies on this.
+        assert!(
+            self.l_row.iter().chain(&self.u_row).all(|&i| i < n),
+            "factor rows must be pivot positions"
+        );
         self.l_val.clear();
         self.l_val.resize(self.l_row.len(), 0.0);
         self.u_val.clear();
@@ -103,27 +108,42 @@ impl StaticLu {
         tolerance: f64,
     ) -> Result<(), PivotRejected> {
         debug_assert!(self.loaded);
-        let work = &mut self.work;
-        for j in 0..self.n {
+        let n = self.n;
+        assert!(
+            self.work.len() == n
+                && self.row_position.len() == n
+                && self.step_column.len() == n
+                && self.u_diag.len() == n
+                && self.l_ptr.len() == n + 1
+                && self.u_ptr.len() == n + 1
+                && self.l_val.len() == self.l_row.len()
+                && self.u_val.len() == self.u_row.len()
+                && col_ptr.len() == n + 1
+                && row_idx.len() == values.len()
+        );
+        debug_assert!(self.l_row.iter().chain(&self.u_row).all(|&i| i < n));
+        debug_assert!(self.row_position.iter().all(|&i| i < n));
+        let work = self.work.as_mut_slice();
+        for j in 0..n {
             let c = self.step_column[j];
             for k in col_ptr[c]..col_ptr[c + 1] {
                 work[self.row_position[row_idx[k]]] = values[k];
             }
             let (u_start, u_end) = (self.u_ptr[j], self.u_ptr[j + 1]);
-            for (&k, u) in self.u_row[u_start..u_end]
-                .iter()
-                .zip(&mut self.u_val[u_start..u_end])
-            {
+            for q in u_start..u_end {
+                let k = self.u_row[q];
                 let ukj = work[k];
                 work[k] = 0.0;
-                *u = ukj;
+                self.u_val[q] = ukj;
                 if ukj != 0.0 {
                     let (l_start, l_end) = (self.l_ptr[k], self.l_ptr[k + 1]);
-                    for (&i, &l) in self.l_row[l_start..l_end]
-                        .iter()
-                        .zip(&self.l_val[l_start..l_end])
-                    {
-                        work[i] -= l * ukj;
+                    let rows = &self.l_row[l_start..l_end];
+                    let vals = &self.l_val[l_start..l_end];
+                    for (&i, &l) in rows.iter().zip(vals) {
+                        // SAFETY: every row index of `L` is a pivot
+                        // position `< n` (checked when loaded, asserted above
+                        // in debug builds), and `work.len() == n`.
+                        unsafe { *work.get_unchecked_mut(i) -= l * ukj };
                     }
                 }
             }
