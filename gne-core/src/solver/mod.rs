@@ -17,7 +17,7 @@
 //! generalized Jacobian (well defined at kinks, where `z` is on a bound with
 //! `F = 0`), by sparse LU: the column order is computed once per pattern,
 //! and each factorization reuses the previous pivot sequence while it stays
-//! accurate (faer's pivoting LU chooses a new one otherwise).
+//! accurate (a threshold partial pivoting LU chooses a new one otherwise).
 //! A singular or non-descent system is regularised (`H + mu I`); if that
 //! fails, the step is `-grad psi` for the merit `psi = |Phi|^2 / 2`. An
 //! Armijo (optionally non-monotone) line search on `psi` globalises the
