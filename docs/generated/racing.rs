@@ -681,6 +681,7 @@ const _: () = {
                             key: RacingKey::CarMinimize0 { i },
                             vars: __gne_vars,
                             outputs: 1usize,
+                            linear_vars: 0usize,
                             label: __gne_what(),
                         });
                 }
@@ -716,6 +717,7 @@ const _: () = {
                                 key: RacingKey::CarMinimize1 { i, k },
                                 vars: __gne_vars,
                                 outputs: 1usize,
+                                linear_vars: 0usize,
                                 label: __gne_what(),
                             });
                     }
@@ -759,6 +761,7 @@ const _: () = {
                                 key: RacingKey::CarSubjectTo0 { i, k },
                                 vars: __gne_vars,
                                 outputs: 6usize,
+                                linear_vars: 6usize,
                                 label: __gne_what(),
                             });
                     }
@@ -804,6 +807,7 @@ const _: () = {
                             key: RacingKey::Shared0 { k },
                             vars: __gne_vars,
                             outputs: 1usize,
+                            linear_vars: 0usize,
                             label: __gne_what(),
                         });
                 }

@@ -558,6 +558,7 @@ const _: () = {
                         key: ThreeCarsKey::Car1Minimize0,
                         vars: __gne_vars,
                         outputs: 1usize,
+                        linear_vars: 0usize,
                         label: __gne_what(),
                     });
             }
@@ -574,6 +575,7 @@ const _: () = {
                         key: ThreeCarsKey::Car1SubjectTo0,
                         vars: __gne_vars,
                         outputs: 1usize,
+                        linear_vars: 1usize,
                         label: __gne_what(),
                     });
             }
@@ -591,6 +593,7 @@ const _: () = {
                         key: ThreeCarsKey::Car2Minimize0,
                         vars: __gne_vars,
                         outputs: 1usize,
+                        linear_vars: 0usize,
                         label: __gne_what(),
                     });
             }
@@ -607,6 +610,7 @@ const _: () = {
                         key: ThreeCarsKey::Car2SubjectTo0,
                         vars: __gne_vars,
                         outputs: 1usize,
+                        linear_vars: 1usize,
                         label: __gne_what(),
                     });
             }
@@ -624,6 +628,7 @@ const _: () = {
                         key: ThreeCarsKey::Car3Minimize0,
                         vars: __gne_vars,
                         outputs: 1usize,
+                        linear_vars: 0usize,
                         label: __gne_what(),
                     });
             }
@@ -640,6 +645,7 @@ const _: () = {
                         key: ThreeCarsKey::Car3SubjectTo0,
                         vars: __gne_vars,
                         outputs: 1usize,
+                        linear_vars: 1usize,
                         label: __gne_what(),
                     });
             }
@@ -654,6 +660,7 @@ const _: () = {
                         key: ThreeCarsKey::Shared0,
                         vars: __gne_vars,
                         outputs: 1usize,
+                        linear_vars: 1usize,
                         label: __gne_what(),
                     });
             }

@@ -199,7 +199,9 @@ fn split_and_unsplit_kkt_systems_agree_exactly() {
     let mut ks = KktSystem::full(&split, &s, &ws).unwrap();
     let mut ku = KktSystem::full(&unsplit, &u, &wu).unwrap();
     assert_eq!(ks.dim(), ku.dim());
-    assert_eq!(ks.pattern(), ku.pattern());
+    // The split system's pattern leaves out the Hessian entries of the
+    // linear next state (`ElementSpec::linear_vars`): a strict subset.
+    assert!(ks.pattern().nnz() < ku.pattern().nnz());
     let mut pts = Points::new(3);
     let z = pts.vec(ks.dim(), -0.8, 0.8);
     let (mut fs, mut fu) = (vec![0.0; ks.dim()], vec![0.0; ku.dim()]);
@@ -207,7 +209,18 @@ fn split_and_unsplit_kkt_systems_agree_exactly() {
     ks.residual_and_jacobian(&z, &mut fs, &mut js);
     ku.residual_and_jacobian(&z, &mut fu, &mut ju);
     assert_eq!(fs, fu);
-    assert_eq!(js, ju);
+    // Every entry agrees; those only the unsplit pattern has are exactly 0.
+    for (k, (r, c)) in ku.pattern().entries().enumerate() {
+        let split_value = ks.pattern().position(r, c).map_or(0.0, |p| js[p]);
+        assert_eq!(split_value, ju[k], "J[{r}, {c}]");
+    }
+    assert_eq!(
+        ks.pattern()
+            .entries()
+            .filter(|&(r, c)| ku.pattern().position(r, c).is_none())
+            .count(),
+        0
+    );
     ks.residual(&z, &mut fs);
     ku.residual(&z, &mut fu);
     assert_eq!(fs, fu);

@@ -20,6 +20,10 @@ use crate::element::{DerivativeOrder, ElementOutput};
 use crate::mcp::{JacobianPattern, Mcp, natural_residual};
 
 use super::layout::NONE;
+
+/// A Hessian slot left out of the pattern because the element's spec
+/// declares the variable linear ([`ElementSpec::linear_vars`](super::ElementSpec::linear_vars)).
+const PRUNED: usize = usize::MAX - 1;
 use super::{ElementKind, Game, GameError, GameStructure, KktLayout, SharedWeights};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -47,7 +51,8 @@ struct ElementPlan<K> {
     holder_z: Vec<usize>,
     /// Per local variable: the player owning that row (for weights).
     holder_player: Vec<usize>,
-    /// `k x k`: slot of `(holder row a, primal column b)`, or `NONE`.
+    /// `k x k`: slot of `(holder row a, primal column b)`, `NONE` (a fixed
+    /// variable) or `PRUNED` (declared linear).
     hess_slots: Vec<usize>,
     /// `m x k`: slot of `(multiplier row c, primal column b)`, or `NONE`.
     row_slots: Vec<usize>,
@@ -146,8 +151,11 @@ impl<K: Clone> KktAssembly<K> {
             if !is_constraint && holder_z.iter().all(|&z| z == NONE) {
                 continue; // contributes to no active stationarity row
             }
-            for &a in holder_z.iter().filter(|&&a| a != NONE) {
-                for &b in local_z.iter().filter(|&&b| b != NONE) {
+            // Second derivatives only among the variables that do not enter
+            // linearly.
+            let nonlinear = el.vars.len() - el.linear_vars;
+            for &a in holder_z[..nonlinear].iter().filter(|&&a| a != NONE) {
+                for &b in local_z[..nonlinear].iter().filter(|&&b| b != NONE) {
                     entries.push((a, b));
                 }
             }
@@ -184,10 +192,17 @@ impl<K: Clone> KktAssembly<K> {
         for d in drafts {
             let el = &structure.elements[d.element];
             let (k, m) = (el.vars.len(), el.outputs);
+            let nonlinear = k - el.linear_vars;
             let mut hess_slots = vec![NONE; k * k];
             for a in 0..k {
                 for b in 0..k {
-                    hess_slots[a * k + b] = slot(d.holder_z[a], d.local_z[b]);
+                    hess_slots[a * k + b] = if a < nonlinear && b < nonlinear {
+                        slot(d.holder_z[a], d.local_z[b])
+                    } else if d.holder_z[a] != NONE && d.local_z[b] != NONE {
+                        PRUNED
+                    } else {
+                        NONE
+                    };
                 }
             }
             let first_mult = layout.element_mult(d.element);
@@ -380,7 +395,7 @@ impl<K: Clone> KktAssembly<K> {
                 continue;
             }
             let out = &self.out;
-            match jac.as_deref_mut() {
+            let consistent = match jac.as_deref_mut() {
                 Some(jac) => scatter_with_jacobian(
                     plan,
                     out,
@@ -391,7 +406,13 @@ impl<K: Clone> KktAssembly<K> {
                     f,
                     jac,
                 ),
-                None => scatter_residual(plan, out, z, &self.weights, self.num_shared, f),
+                None => {
+                    scatter_residual(plan, out, z, &self.weights, self.num_shared, f);
+                    Ok(())
+                }
+            };
+            if let Err(output) = consistent {
+                self.last_error.get_or_insert((plan.element, output));
             }
         }
         if self.last_error.is_some() {
@@ -491,6 +512,10 @@ fn scatter_residual<K>(
 /// ([`ElementOutput::hessian_vars`]) have second derivatives; for each of their rows the
 /// weighted sum over outputs is formed in `hess_row` first and scattered
 /// once (a dynamics element has 6 outputs: 6x fewer scattered adds).
+///
+/// # Errors
+/// The first output with a nonzero second derivative in a variable the
+/// element's spec declares linear (that entry is not in the pattern).
 #[allow(clippy::too_many_arguments)]
 fn scatter_with_jacobian<K>(
     plan: &ElementPlan<K>,
@@ -501,7 +526,7 @@ fn scatter_with_jacobian<K>(
     hess_row: &mut [f64],
     f: &mut [f64],
     jac: &mut [f64],
-) {
+) -> Result<(), usize> {
     let k = plan.vars.len();
     let nonlinear = out.hessian_vars();
     let s = nonlinear.len();
@@ -517,13 +542,10 @@ fn scatter_with_jacobian<K>(
                 continue;
             }
             for (&b, &v) in nonlinear.iter().zip(&h[p * s..(p + 1) * s]) {
-                let slot = plan.hess_slots[a * k + b];
-                if slot != NONE {
-                    jac[slot] += v;
-                }
+                add_hessian(jac, plan.hess_slots[a * k + b], v).map_err(|()| 0usize)?;
             }
         }
-        return;
+        return Ok(());
     }
     let sign = if plan.role == Role::Equality {
         1.0
@@ -565,11 +587,30 @@ fn scatter_with_jacobian<K>(
                 *t += wy * v;
             }
         }
-        for (&b, &v) in nonlinear.iter().zip(acc.iter()) {
-            let slot = plan.hess_slots[a * k + b];
-            if slot != NONE {
-                jac[slot] += v;
+        for (q, (&b, &v)) in nonlinear.iter().zip(acc.iter()).enumerate() {
+            if add_hessian(jac, plan.hess_slots[a * k + b], v).is_err() {
+                // Name the first output that has the offending entry.
+                let bad = (0..plan.outputs)
+                    .find(|&c| out.hessian_block(c)[p * s + q] != 0.0)
+                    .unwrap_or(0);
+                return Err(bad);
             }
+        }
+    }
+    Ok(())
+}
+
+/// Adds `v` at Jacobian slot `slot`; a `NONE` slot (fixed variable) takes
+/// nothing, a `PRUNED` one only zeros.
+#[inline]
+fn add_hessian(jac: &mut [f64], slot: usize, v: f64) -> Result<(), ()> {
+    match slot {
+        NONE => Ok(()),
+        PRUNED if v == 0.0 => Ok(()),
+        PRUNED => Err(()),
+        s => {
+            jac[s] += v;
+            Ok(())
         }
     }
 }
@@ -614,7 +655,7 @@ fn scatter_with_jacobian<K>(
 /// impl Game for Toy {
 ///     type Key = usize;
 ///     fn structure(&self) -> Result<GameStructure<usize>, GameError> {
-///         let el = |kind, key| ElementSpec { kind, key, vars: vec![0], outputs: 1, label: format!("e{key}") };
+///         let el = |kind, key| ElementSpec { kind, key, vars: vec![0], outputs: 1, linear_vars: 0, label: format!("e{key}") };
 ///         Ok(GameStructure {
 ///             players: vec![PlayerLayout { name: "p".into(), vars: 0..1 }],
 ///             blocks: vec![],
@@ -811,7 +852,10 @@ impl<'g, G: Game> KktSystem<'g, G> {
     }
 
     /// The label and output of the first element that failed to evaluate in
-    /// the last call of [`Mcp::residual`] or [`Mcp::residual_and_jacobian`].
+    /// the last call of [`Mcp::residual`] or [`Mcp::residual_and_jacobian`]:
+    /// a value or derivative that was not finite, or a nonzero second
+    /// derivative in a variable its [`ElementSpec`](super::ElementSpec)
+    /// declares linear.
     pub fn last_element_error(&self) -> Option<(&str, usize)> {
         self.asm
             .last_error

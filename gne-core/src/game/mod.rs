@@ -39,7 +39,7 @@
 //!     type Key = u8;
 //!     fn structure(&self) -> Result<GameStructure<u8>, GameError> {
 //!         let el = |kind, key, vars: [usize; 2]| ElementSpec {
-//!             kind, key, vars: vars.to_vec(), outputs: 1, label: format!("e{key}"),
+//!             kind, key, vars: vars.to_vec(), outputs: 1, linear_vars: 0, label: format!("e{key}"),
 //!         };
 //!         Ok(GameStructure {
 //!             players: vec![

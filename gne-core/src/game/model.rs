@@ -54,6 +54,14 @@ pub struct ElementSpec<K> {
     pub vars: Vec<usize>,
     /// Number of outputs (constraints) of the element; `1` for a cost term.
     pub outputs: usize,
+    /// The last `linear_vars` of `vars` enter linearly with constant
+    /// coefficients (no second derivative involves them), as in the next
+    /// state of a dynamics constraint `x_{k+1} = f(x_k, u_k)`. The KKT
+    /// Jacobian then leaves their Hessian entries out of its pattern, which
+    /// makes the Newton matrix sparser. `0` claims nothing. An evaluation
+    /// that reports a second derivative there anyway is an error
+    /// ([`KktSystem::last_element_error`](super::KktSystem::last_element_error)).
+    pub linear_vars: usize,
     /// A name for messages, such as `car1.dynamics[k=3]`.
     pub label: String,
 }

@@ -74,6 +74,13 @@ impl<K> GameStructure<K> {
             if element.outputs == 0 {
                 return bad(format!("element {e} (`{label}`) has no outputs"));
             }
+            if element.linear_vars > element.vars.len() {
+                return bad(format!(
+                    "element {e} (`{label}`) declares {} linear variables but has {}",
+                    element.linear_vars,
+                    element.vars.len()
+                ));
+            }
             if let Some(&v) = element.vars.iter().find(|&&v| v >= n) {
                 return bad(format!(
                     "element {e} (`{label}`) touches variable {v}, but there are {n}"

@@ -22,6 +22,7 @@ pub fn spec<K>(
         key,
         vars: vars.to_vec(),
         outputs,
+        linear_vars: 0,
         label: label.to_string(),
     }
 }

@@ -238,6 +238,7 @@ fn element_code(game: &Game, t: &ElementTemplate) -> TokenStream {
     } else {
         quote!(#key::#v { #(#vars),* })
     };
+    let linear_vars = t.linear.as_ref().map_or(0, |l| l.vars);
     let body = quote! {
         let __gne_what = || #label;
         let mut __gne_vars = ::std::vec::Vec::with_capacity(#k);
@@ -249,6 +250,7 @@ fn element_code(game: &Game, t: &ElementTemplate) -> TokenStream {
             key: #key_value,
             vars: __gne_vars,
             outputs: #m,
+            linear_vars: #linear_vars,
             label: __gne_what(),
         });
     };
