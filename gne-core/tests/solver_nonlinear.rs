@@ -411,21 +411,25 @@ fn jacobian_reuse_saves_jacobians_and_keeps_fast_convergence() {
     }
 }
 
-/// A stale Jacobian that stops being good enough is replaced: on a problem
-/// whose Jacobian changes fast (`F = z^3 - 8`, `J = 3 z^2`) from far away,
-/// the solve ends at the root in about as many iterations as exact Newton.
-#[test]
-fn stale_jacobians_fall_back_to_fresh_ones() {
-    let mut problem = ClosureMcp::new(
+/// `F = z^3 - 8` on a free variable, `J = 3 z^2`.
+fn cube_root_of_8() -> impl Mcp {
+    ClosureMcp::new(
         vec![f64::NEG_INFINITY],
         vec![f64::INFINITY],
         JacobianPattern::dense(1),
         |z: &[f64], f: &mut [f64]| f[0] = z[0].powi(3) - 8.0,
         |z: &[f64], j: &mut [f64]| j[0] = 3.0 * z[0] * z[0],
     )
-    .unwrap();
+    .unwrap()
+}
+
+/// A stale Jacobian that stops being good enough is replaced: on a problem
+/// whose Jacobian changes fast (`F = z^3 - 8`, `J = 3 z^2`) from far away,
+/// the solve ends at the root in about as many iterations as exact Newton.
+#[test]
+fn stale_jacobians_fall_back_to_fresh_ones() {
     let report = solve_with(
-        &mut problem,
+        &mut cube_root_of_8(),
         &[9.0],
         SolverSettings {
             record_log: true,
@@ -434,16 +438,8 @@ fn stale_jacobians_fall_back_to_fresh_ones() {
     );
     assert!(report.is_solved(), "{:?}", report.status);
     assert!((report.z[0] - 2.0).abs() < 1e-8);
-    let mut exact_problem = ClosureMcp::new(
-        vec![f64::NEG_INFINITY],
-        vec![f64::INFINITY],
-        JacobianPattern::dense(1),
-        |z: &[f64], f: &mut [f64]| f[0] = z[0].powi(3) - 8.0,
-        |z: &[f64], j: &mut [f64]| j[0] = 3.0 * z[0] * z[0],
-    )
-    .unwrap();
     let exact = solve_with(
-        &mut exact_problem,
+        &mut cube_root_of_8(),
         &[9.0],
         SolverSettings {
             jacobian_reuse_ratio: None,

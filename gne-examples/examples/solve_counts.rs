@@ -1,12 +1,14 @@
 //! Evaluation counts of the racing bench's solves (what `docs/performance.md`
 //! tabulates): iterations, residuals, Jacobians and factorizations of the
-//! cold solves at N = 10..80 and the warm solve from the shifted plan, with
-//! Jacobian reuse on (the default) and off.
+//! cold solves at N = 10..80 and the warm solve from the shifted plan (on the
+//! straight and, as in `racing/ltrack_n10_closed_loop`, on the L-track across
+//! a join), with Jacobian reuse on (the default) and off. `GNE_LOG=1` prints
+//! every iteration.
 //!
 //! `cargo run --release -p gne-examples --example solve_counts`
 
 use gne_core::game::{GameSolver, SharedWeights, Start};
-use gne_examples::bicycle::simulate;
+use gne_examples::bicycle::{initial_state, simulate};
 use gne_examples::racing::RacingGame;
 use gne_examples::racing::plan::{shifted_start, zero_input_rollout};
 use gne_examples::racing::sweep::qualitative_initial_states;
@@ -15,9 +17,24 @@ use gne_examples::track::Track;
 fn main() -> Result<(), gne_core::game::GameError> {
     for reuse in [Some(0.01), None] {
         println!("jacobian_reuse_ratio = {reuse:?}");
-        for n in [10, 20, 40, 80] {
-            let track = Track::straight();
-            let init = qualitative_initial_states(&track);
+        for (n, track) in [
+            (10, Track::straight()),
+            (20, Track::straight()),
+            (40, Track::straight()),
+            (80, Track::straight()),
+            (10, Track::l_track()),
+        ] {
+            let l_track = track.description().closed;
+            // The L-track instance of the bench: the horizon crosses the
+            // first join.
+            let init = if l_track {
+                [
+                    initial_state(&track, 1.7, 0.0, 1.5),
+                    initial_state(&track, 1.2, 0.1, 1.8),
+                ]
+            } else {
+                qualitative_initial_states(&track)
+            };
             let mut solver = GameSolver::new(RacingGame::new(track, init, [2.85, 3.0], n));
             solver.settings_mut().solver.jacobian_reuse_ratio = reuse;
             solver.settings_mut().solver.record_log = std::env::var_os("GNE_LOG").is_some();
@@ -29,7 +46,8 @@ fn main() -> Result<(), gne_core::game::GameError> {
                 structure.num_vars(),
             );
             let cold = solver.solve(&weights, Start::Primal(&rollout))?;
-            print_counts(&format!("N = {n} cold"), &cold.report);
+            let name = if l_track { "L-track" } else { "straight" };
+            print_counts(&format!("{name} N = {n} cold"), &cold.report);
             if n == 10 {
                 let game = solver.game();
                 let mut next = game.init;
@@ -46,7 +64,7 @@ fn main() -> Result<(), gne_core::game::GameError> {
                 solver.game_mut().init = next;
                 let start = shifted_start(&solver.game().model(), &cold);
                 let warm = solver.solve(&weights, Start::Full(&start))?;
-                print_counts("N = 10 warm shifted", &warm.report);
+                print_counts(&format!("{name} N = 10 warm shifted"), &warm.report);
             }
         }
     }

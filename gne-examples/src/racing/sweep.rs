@@ -164,6 +164,11 @@ pub struct SweepReport {
     pub config: SweepConfig,
     /// Every solve, continuation passes first, then cold starts.
     pub points: Vec<SweepPointReport>,
+    /// Wall time of the whole sweep, in seconds.
+    pub wall_s: f64,
+    /// Of that, the time spent certifying (each distinct equilibrium once),
+    /// in seconds.
+    pub certify_s: f64,
 }
 
 impl SweepReport {
@@ -247,6 +252,8 @@ pub fn branch_label(track: SweepTrack, trajectories: &PlannedTrajectories) -> St
 /// # Errors
 /// [`GameError`] for an invalid configuration.
 pub fn run_sweep(config: &SweepConfig) -> Result<SweepReport, GameError> {
+    let began = std::time::Instant::now();
+    let mut certify_time = std::time::Duration::ZERO;
     let alphas = config.alphas()?;
     let track = config.track.track();
     let init = qualitative_initial_states(&track);
@@ -311,7 +318,9 @@ pub fn run_sweep(config: &SweepConfig) -> Result<SweepReport, GameError> {
             (false, _) => None,
             (true, Some(&(_, _, improvement, ok))) => Some((improvement, ok)),
             (true, None) => {
+                let certifying = std::time::Instant::now();
                 let c = certify_solution(solver.game(), &solution, &certificate, &extra)?;
+                certify_time += certifying.elapsed();
                 let entry = (Some(c.max_improvement()), c.certified);
                 certified.push((alpha, solution.x.clone(), entry.0, entry.1));
                 Some(entry)
@@ -345,6 +354,8 @@ pub fn run_sweep(config: &SweepConfig) -> Result<SweepReport, GameError> {
     Ok(SweepReport {
         config: config.clone(),
         points,
+        wall_s: began.elapsed().as_secs_f64(),
+        certify_s: certify_time.as_secs_f64(),
     })
 }
 

@@ -81,6 +81,12 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
                 p.solve_ms
             );
         }
+        out += &format!(
+            "{:.2} s in all, {:.2} s ({:.0}%) certifying\n",
+            report.wall_s,
+            report.certify_s,
+            100.0 * report.certify_s / report.wall_s.max(f64::MIN_POSITIVE)
+        );
         out
     })
 }
