@@ -317,7 +317,7 @@ first_order!(Jet1, Jet2, Probe);
 /// Second order: elements of at most [`DIRECT_SECOND_ORDER`] variables (or
 /// more than 64) in one [`Jet2<N>`] pass. Larger ones in two: a [`Probe`]
 /// for the values, the Jacobian and the nonlinear set `S`, then a [`Jet2`]
-/// seeded only with `S` (4 or 8 directions); a `Jet2<N>` only if `S` is
+/// seeded only with `S` (4, 6 or 8 directions); a `Jet2<N>` only if `S` is
 /// larger.
 fn evaluate_parts<const N: usize, const L: usize, const M: usize, F>(
     f: F,
@@ -356,7 +356,8 @@ where
             match mask.count_ones() {
                 0 => {}
                 1..=4 => hessians_over_subset::<N, 4, M, F>(&f, x, out),
-                5..=8 if N > 8 => hessians_over_subset::<N, 8, M, F>(&f, x, out),
+                5..=6 if N > 6 => hessians_over_subset::<N, 6, M, F>(&f, x, out),
+                7..=8 if N > 8 => hessians_over_subset::<N, 8, M, F>(&f, x, out),
                 _ => hessians_over_subset::<N, N, M, F>(&f, x, out),
             }
         }
@@ -703,7 +704,8 @@ mod tests {
     fn every_second_order_route_matches_a_full_jet() {
         check_ring::<3>(&[0, 2]); // direct
         check_ring::<8>(&[1, 4, 6]); // probe, Jet2<4>
-        check_ring::<8>(&[0, 1, 2, 3, 6, 7]); // probe, Jet2<8> = Jet2<K>
+        check_ring::<8>(&[0, 1, 2, 3, 6, 7]); // probe, Jet2<6>
+        check_ring::<8>(&[0, 1, 2, 3, 4, 6, 7]); // probe, Jet2<8> = Jet2<K>
         check_ring::<12>(&[11, 2, 5, 7, 9]); // probe, Jet2<8>
         check_ring::<12>(&[0, 1, 2, 3, 4, 5, 6, 7, 8, 10]); // probe, Jet2<12>
     }
