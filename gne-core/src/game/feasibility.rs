@@ -13,7 +13,7 @@ use super::{ElementKind, Game, GameError, GameStructure};
 pub struct Violation {
     /// The largest violation (0 at a feasible point).
     pub max: f64,
-    /// What is violated most, e.g. `bound of x[3]` or `lane[0]`; `None` if
+    /// What is violated most, e.g. `bound of car.x[2][1] (x[3])` or `lane[0]`; `None` if
     /// nothing is violated.
     pub worst: Option<String>,
 }
@@ -66,7 +66,9 @@ pub fn constraint_violation<G: Game>(
     };
     for v in (0..n).filter(|&v| owns(v)) {
         let amount = (structure.lower[v] - x[v]).max(x[v] - structure.upper[v]);
-        record(amount, &|| format!("bound of x[{v}]"));
+        record(amount, &|| {
+            format!("bound of {} (x[{v}])", structure.describe_var(v))
+        });
     }
     let max_vars = structure
         .elements

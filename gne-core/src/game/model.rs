@@ -145,6 +145,39 @@ impl<K> GameStructure<K> {
         self.blocks.iter().find(|b| b.player == p && b.name == name)
     }
 
+    /// A readable name for primal variable `v`: the player, block, stage and
+    /// component it is (`car[1].x[3][4]`, `p1.x`), or `x[v]` if no block holds it.
+    ///
+    /// ```
+    /// use gne_core::game::{GameStructure, PlayerLayout, VariableBlock};
+    /// let s = GameStructure::<()> {
+    ///     players: vec![PlayerLayout { name: "car".into(), vars: 0..12 }],
+    ///     blocks: vec![VariableBlock { player: 0, name: "x".into(), offset: 0, dim: 6, stages: 1..3 }],
+    ///     lower: vec![0.0; 12], upper: vec![1.0; 12], elements: vec![],
+    /// };
+    /// assert_eq!(s.describe_var(10), "car.x[2][4]");
+    /// assert_eq!(s.describe_var(20), "x[20]");
+    /// ```
+    pub fn describe_var(&self, v: usize) -> String {
+        let Some(b) = self
+            .blocks
+            .iter()
+            .find(|b| (b.offset..b.offset + b.len()).contains(&v))
+        else {
+            return format!("x[{v}]");
+        };
+        let player = self.players.get(b.player).map_or("?", |p| p.name.as_str());
+        let local = v - b.offset;
+        let (stage, component) = (b.stages.start + local / b.dim, local % b.dim);
+        let staged = b.stages != (0..1);
+        match (staged, b.dim > 1) {
+            (true, true) => format!("{player}.{}[{stage}][{component}]", b.name),
+            (true, false) => format!("{player}.{}[{stage}]", b.name),
+            (false, true) => format!("{player}.{}[{component}]", b.name),
+            (false, false) => format!("{player}.{}", b.name),
+        }
+    }
+
     /// Number of shared constraints (the sum of the outputs of shared elements),
     /// i.e. the length of the fictitious multiplier `sigma`.
     pub fn num_shared(&self) -> usize {
