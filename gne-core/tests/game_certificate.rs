@@ -121,7 +121,10 @@ fn kkt_points_that_are_local_maxima_are_rejected() {
     let cert = certify_point(&hill, &[0.0], &settings, &[]).unwrap();
     assert!(cert.players[0].kkt_residual < 1e-12);
     assert!(!cert.certified);
-    assert!((cert.players[0].improvement.unwrap() - 1.0).abs() < 1e-9);
+    // The best response x = -1 is found to the solver's tolerance (1e-8 in
+    // the natural residual; chord steps stop right below it), so J = -x^2 is
+    // exact to about 2e-8.
+    assert!((cert.players[0].improvement.unwrap() - 1.0).abs() < 1e-7);
     // The true equilibria x = +-1 are certified.
     assert!(
         certify_point(&hill, &[1.0], &settings, &[])

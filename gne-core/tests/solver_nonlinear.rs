@@ -451,3 +451,32 @@ fn stale_jacobians_fall_back_to_fresh_ones() {
         "{report:?} vs {exact:?}"
     );
 }
+
+/// Chord steps (reusing the factors with the Jacobian) reach the same
+/// solution with fewer factorizations than iterations.
+#[test]
+fn chord_steps_reuse_factorizations() {
+    let start = [1.2, 0.1, 1.9, 0.6, 0.7];
+    let settings = SolverSettings {
+        tolerance: 1e-12,
+        chord_steps: true,
+        ..Default::default()
+    };
+    let chord = solve_with(&mut every_bound_type(), &start, settings.clone());
+    let newton = solve_with(
+        &mut every_bound_type(),
+        &start,
+        SolverSettings {
+            jacobian_reuse_ratio: None,
+            ..settings.clone()
+        },
+    );
+    assert!(chord.is_solved() && newton.is_solved());
+    assert!(chord.factorizations < chord.iterations, "{chord:?}");
+    assert_eq!(newton.factorizations, newton.iterations);
+    for (a, b) in chord.z.iter().zip(&newton.z) {
+        assert!((a - b).abs() < 1e-10);
+    }
+    let cube = solve_with(&mut cube_root_of_8(), &[9.0], settings);
+    assert!(cube.is_solved() && (cube.z[0] - 2.0).abs() < 1e-10);
+}

@@ -246,6 +246,30 @@ impl NewtonMatrix {
         }
     }
 
+    /// Overwrites `rhs` with the solution for the matrix of the last
+    /// successful [`factor_and_solve`](Self::factor_and_solve), without
+    /// factorizing again (a chord step). `Err` if there are no reusable
+    /// factors (none yet, or the supernodal LU holds them) or the solution
+    /// is not finite.
+    pub(crate) fn solve_with_last_factors(
+        &mut self,
+        rhs: &mut [f64],
+        allow_supernodal: bool,
+    ) -> Result<(), LinearFailure> {
+        if self.n == 0 {
+            return Ok(());
+        }
+        if !self.refactor.is_loaded() || (allow_supernodal && self.supernodal.is_some()) {
+            return Err(LinearFailure::Singular);
+        }
+        self.refactor.solve(rhs, &mut self.scratch);
+        if rhs.iter().all(|x| x.is_finite()) {
+            Ok(())
+        } else {
+            Err(LinearFailure::NonFinite)
+        }
+    }
+
     /// A pivoting factorization, whose pivot order and factor patterns the
     /// refactorization then reuses.
     fn pivot(&mut self) -> Result<(), LinearFailure> {

@@ -251,17 +251,22 @@ impl Solver {
             push_merit(&mut w.merit_history, merit, settings.nonmonotone_memory);
             let reference = w.merit_history.iter().copied().fold(merit, f64::max);
 
-            fischer::row_scalings(
-                ncp,
-                &w.bounds,
-                &w.z,
-                &w.f,
-                &self.pattern,
-                &w.jac,
-                &mut w.alpha,
-                &mut w.beta,
-                &mut w.kinks,
-            );
+            // A chord step: the Jacobian is reused, and so are the weights
+            // and the factors of the last Newton matrix; only F is new.
+            let chord = jacobian_age > 0 && settings.chord_steps;
+            if !chord {
+                fischer::row_scalings(
+                    ncp,
+                    &w.bounds,
+                    &w.z,
+                    &w.f,
+                    &self.pattern,
+                    &w.jac,
+                    &mut w.alpha,
+                    &mut w.beta,
+                    &mut w.kinks,
+                );
+            }
             fischer::merit_gradient(
                 &self.pattern,
                 &w.jac,
@@ -274,7 +279,22 @@ impl Solver {
             // Newton direction, regularised when singular or not a descent direction.
             let mut used_mu = mu;
             let mut step_kind = StepKind::Gradient;
-            loop {
+            if chord {
+                for (d, &p) in w.direction.iter_mut().zip(&w.phi) {
+                    *d = -p;
+                }
+                // With the same matrix in the gradient, the slope is -|Phi|^2:
+                // a descent direction whenever the solve is finite.
+                if self
+                    .matrix
+                    .solve_with_last_factors(&mut w.direction, settings.supernodal_lu)
+                    .is_ok()
+                    && dot(&w.gradient, &w.direction) < 0.0
+                {
+                    step_kind = StepKind::Newton;
+                }
+            }
+            while !chord {
                 self.matrix.assemble(&w.alpha, &w.beta, &w.jac, used_mu);
                 for (d, &p) in w.direction.iter_mut().zip(&w.phi) {
                     *d = -p;

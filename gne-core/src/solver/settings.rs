@@ -138,6 +138,16 @@ pub struct SolverSettings {
     /// At most this many consecutive iterations reuse one Jacobian.
     /// Default `4`.
     pub max_jacobian_reuse: usize,
+    /// An iteration that reuses the Jacobian also reuses the last Newton
+    /// matrix's factors and Fischer-Burmeister weights (a chord step: one
+    /// triangular solve instead of a factorization). The same safeguards
+    /// apply: a step that is not a full step with a fast decrease brings a
+    /// fresh Jacobian and factorization. Default `false`: measured on the
+    /// racing game (medians of 100-200 solves, same run), chord steps saved
+    /// 2% on the warm and 9% on the cold straight-track solve, but made the
+    /// cold L-track solve 1.5x slower (6.6 vs 4.3 ms; more iterations that
+    /// each cost more than the factorization saved).
+    pub chord_steps: bool,
     /// Stall detection: this many consecutive iterations with steps shorter
     /// than `stall_step` and a merit decrease below `stall_decrease` (as a
     /// fraction) end the solve as [`Stalled`](super::SolveStatus::Stalled).
@@ -177,6 +187,7 @@ impl Default for SolverSettings {
             supernodal_lu: false,
             jacobian_reuse_ratio: Some(0.01),
             max_jacobian_reuse: 4,
+            chord_steps: false,
             stall_iterations: 10,
             stall_step: 1e-3,
             stall_decrease: 0.1,
