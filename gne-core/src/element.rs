@@ -125,7 +125,7 @@ impl ElementOutput {
     }
 
     /// The variables `S` among which second derivatives may be nonzero
-    /// (ascending; after a [`DerivativeOrder::Hessian`] evaluation).
+    /// (ascending; empty after an evaluation below [`DerivativeOrder::Hessian`]).
     pub fn hessian_vars(&self) -> &[usize] {
         &self.hessian_vars
     }
@@ -335,10 +335,12 @@ where
             let v: [f64; N] = std::array::from_fn(|i| x[i]);
             let r = f.run(&v).map(|v| (v, [0.0; N]));
             out.store_first_order::<N, L, M>(&r, a, linear, order);
+            out.set_hessian_vars(0, N + L);
         }
         DerivativeOrder::Gradient => {
             let v: [Jet1<N>; N] = std::array::from_fn(|i| Jet1::variable(x[i], i));
             out.store_first_order::<N, L, M>(&f.run(&v), a, linear, order);
+            out.set_hessian_vars(0, N + L);
         }
         DerivativeOrder::Hessian if N <= DIRECT_SECOND_ORDER || N > 64 => {
             let v: [Jet2<N>; N] = std::array::from_fn(|i| Jet2::variable(x[i], i));
@@ -698,6 +700,22 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn a_first_order_evaluation_leaves_no_stale_second_derivatives() {
+        let mut out = ElementOutput::new(3, 2);
+        evaluate(&Poly, &[0.7, -1.3, 0.4], DerivativeOrder::Hessian, &mut out).unwrap();
+        assert!(!out.hessian_vars().is_empty() && out.hessian(0, 0, 0) != 0.0);
+        evaluate(
+            &Poly,
+            &[0.7, -1.3, 0.4],
+            DerivativeOrder::Gradient,
+            &mut out,
+        )
+        .unwrap();
+        assert!(out.hessian_vars().is_empty());
+        assert_eq!(out.hessian(0, 0, 0), 0.0);
     }
 
     #[test]
