@@ -43,7 +43,7 @@ use num_dual::{DualNum, DualStruct, Mappable};
 use num_traits::{FromPrimitive, Inv, Num, One, Signed, Zero};
 
 /// A value with its gradient in `K` directions (first-order forward mode).
-#[derive(Clone, Copy, PartialEq)]
+#[derive(Clone, Copy)]
 pub struct Jet1<const K: usize> {
     /// The value.
     pub re: f64,
@@ -53,7 +53,7 @@ pub struct Jet1<const K: usize> {
 
 /// A value with its gradient and Hessian in `K` directions (second-order
 /// forward mode). `hess` is symmetric.
-#[derive(Clone, Copy, PartialEq)]
+#[derive(Clone, Copy)]
 pub struct Jet2<const K: usize> {
     /// The value.
     pub re: f64,
@@ -286,7 +286,7 @@ impl<const K: usize> Jet2<K> {
 /// non-constant operands adds both dependency sets (its Hessian has their
 /// cross terms), and any other nonlinear function adds its argument's
 /// dependencies. At most 64 variables.
-#[derive(Clone, Copy, PartialEq)]
+#[derive(Clone, Copy)]
 pub struct Probe<const K: usize> {
     /// The value.
     pub re: f64,
@@ -423,6 +423,15 @@ macro_rules! impl_jet {
         impl<const K: usize> fmt::Display for $jet<K> {
             fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
                 write!(f, "{} + {:?}ε", self.re, self.grad)
+            }
+        }
+
+        /// By value only, as num-dual's duals: code that compares takes the
+        /// branch the `f64` evaluation takes.
+        impl<const K: usize> PartialEq for $jet<K> {
+            #[inline]
+            fn eq(&self, other: &Self) -> bool {
+                self.re == other.re
             }
         }
 
@@ -1215,6 +1224,10 @@ mod tests {
         let a = Jet2::<2>::variable(1.0, 0);
         let b = Jet2::<2>::variable(2.0, 1);
         assert!(a < b && a < 1.5 && a == 1.0);
+        // Equal values compare equal whatever their derivatives (as in num-dual).
+        assert!(
+            a == Jet2::<2>::constant(1.0) && Jet1::<2>::variable(1.0, 1) == Jet1::constant(1.0)
+        );
         assert!(!Jet2::<2>::from(3.0).is_zero() && Jet2::<2>::zero().is_zero());
         assert!(!a.is_zero() && Jet2::<2>::constant(0.0).is_zero());
         let s: Jet2<2> = [a, b, a].iter().sum();
