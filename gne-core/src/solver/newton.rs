@@ -294,37 +294,41 @@ impl Solver {
                     step_kind = StepKind::Newton;
                 }
             }
-            while !chord {
-                self.matrix.assemble(&w.alpha, &w.beta, &w.jac, used_mu);
-                for (d, &p) in w.direction.iter_mut().zip(&w.phi) {
-                    *d = -p;
-                }
-                counts.factorizations += 1;
-                let solved = self
-                    .matrix
-                    .factor_and_solve(&mut w.direction, settings.supernodal_lu);
-                if solved == Ok(Factorization::Pivoted) {
-                    counts.pivoted += 1;
-                }
-                if solved.is_ok() {
-                    let slope = dot(&w.gradient, &w.direction);
-                    let size = norm2(&w.direction);
-                    let absolute =
-                        slope <= -settings.descent_rho * size.powf(settings.descent_power);
-                    let angle = settings.descent_angle > 0.0
-                        && slope <= -settings.descent_angle * norm2(&w.gradient) * size;
-                    if absolute || angle {
-                        step_kind = StepKind::Newton;
+            // Otherwise the Newton direction, regularised when singular or
+            // not a descent direction.
+            if !chord {
+                loop {
+                    self.matrix.assemble(&w.alpha, &w.beta, &w.jac, used_mu);
+                    for (d, &p) in w.direction.iter_mut().zip(&w.phi) {
+                        *d = -p;
+                    }
+                    counts.factorizations += 1;
+                    let solved = self
+                        .matrix
+                        .factor_and_solve(&mut w.direction, settings.supernodal_lu);
+                    if solved == Ok(Factorization::Pivoted) {
+                        counts.pivoted += 1;
+                    }
+                    if solved.is_ok() {
+                        let slope = dot(&w.gradient, &w.direction);
+                        let size = norm2(&w.direction);
+                        let absolute =
+                            slope <= -settings.descent_rho * size.powf(settings.descent_power);
+                        let angle = settings.descent_angle > 0.0
+                            && slope <= -settings.descent_angle * norm2(&w.gradient) * size;
+                        if absolute || angle {
+                            step_kind = StepKind::Newton;
+                            break;
+                        }
+                    }
+                    used_mu = if used_mu == 0.0 {
+                        settings.regularization_initial
+                    } else {
+                        used_mu * settings.regularization_increase
+                    };
+                    if used_mu > settings.regularization_max {
                         break;
                     }
-                }
-                used_mu = if used_mu == 0.0 {
-                    settings.regularization_initial
-                } else {
-                    used_mu * settings.regularization_increase
-                };
-                if used_mu > settings.regularization_max {
-                    break;
                 }
             }
             if step_kind == StepKind::Gradient {
@@ -563,7 +567,8 @@ impl StallWatch {
         if self.short_steps < settings.stall_iterations {
             return false;
         }
-        let stalled = !(merit < (1.0 - settings.stall_decrease) * self.merit_at_start);
+        let threshold = (1.0 - settings.stall_decrease) * self.merit_at_start;
+        let stalled = merit.is_nan() || merit >= threshold;
         // Progress was made: watch the next run from here.
         self.short_steps = 0;
         self.merit_at_start = merit;
