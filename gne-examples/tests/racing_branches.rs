@@ -51,7 +51,7 @@ fn both_curve_families_are_found_and_certified() {
             solver.game(),
             &s,
             &CertificateSettings::default(),
-            &[rollout.clone()],
+            std::slice::from_ref(&rollout),
         )
         .unwrap();
         if cert.certified {

@@ -194,7 +194,7 @@ fn straight_equilibria_are_certified_and_aggressiveness_pays() {
             solver.game(),
             &s,
             &CertificateSettings::default(),
-            &[x0.clone()],
+            std::slice::from_ref(&x0),
         )
         .unwrap();
         assert!(cert.certified, "alpha {alpha}: {cert:?}");

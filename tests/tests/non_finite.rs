@@ -84,7 +84,7 @@ fn cournot_from_zero_is_not_reported_solved() {
     assert!(!eq.report.is_solved(), "status {:?}", eq.report.status);
     assert_eq!(eq.report.status, SolveStatus::NonFiniteEvaluation);
     assert!(
-        !(eq.report.residual <= 1e-6),
+        eq.report.residual.is_nan() || eq.report.residual > 1e-6,
         "residual {}",
         eq.report.residual
     );

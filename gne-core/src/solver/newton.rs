@@ -294,8 +294,6 @@ impl Solver {
                     step_kind = StepKind::Newton;
                 }
             }
-            // Otherwise the Newton direction, regularised when singular or
-            // not a descent direction.
             if !chord {
                 loop {
                     self.matrix.assemble(&w.alpha, &w.beta, &w.jac, used_mu);

@@ -89,7 +89,7 @@ pub struct HarkerResult {
 pub fn solve(alpha: f64, start: [f64; 2]) -> Result<HarkerResult, GameError> {
     let mut solver = GameSolver::new(Harker::default());
     let structure = solver.structure()?;
-    let weights = SharedWeights::per_player(&structure, &[1.0, alpha])?;
+    let weights = SharedWeights::per_player(structure, &[1.0, alpha])?;
     let solution = solver.solve(&weights, Start::Primal(&start))?;
     let certificate = certify_solution(
         solver.game(),

@@ -110,7 +110,7 @@ pub fn solve(alpha: f64) -> Result<ThreeCarsResult, GameError> {
     let mut solver = GameSolver::new(game);
     let structure = solver.structure()?;
     // car1 carries no weight on x2 <= x3 (it does not touch it); cars 2 and 3 do.
-    let weights = SharedWeights::per_player(&structure, &[1.0, 1.0, alpha])?;
+    let weights = SharedWeights::per_player(structure, &[1.0, 1.0, alpha])?;
     let solution = solver.solve(&weights, Start::Cold)?;
     let certificate = certify_solution(
         solver.game(),
