@@ -76,6 +76,21 @@ pub(crate) struct NewtonMatrix {
     /// Fill-reducing column order (COLAMD): column `order[j]` is eliminated
     /// at step `j`.
     order: Vec<usize>,
+    /// Entries that have been nonzero since the pattern was built: the
+    /// pivoting LU sees only these, so that the factors carry no fill from
+    /// entries that are exactly zero (two thirds of the racing game's
+    /// entries at a typical iterate: inactive constraints' rows and the
+    /// Hessian terms of zero multipliers). A refactorization is valid only
+    /// while every nonzero entry is active.
+    active: Vec<bool>,
+    /// The active entries in CSC form, for the pivoting LU, and their
+    /// positions in `values`.
+    active_ptr: Vec<usize>,
+    active_row: Vec<usize>,
+    active_val: Vec<f64>,
+    active_entry: Vec<usize>,
+    /// The entries outside the active set.
+    inactive: Vec<usize>,
     pivoting: PivotingLu,
     refactor: StaticLu,
     /// Set once the factors turn out dense (see [`SUPERNODAL_RATIO`]).
@@ -143,6 +158,12 @@ impl NewtonMatrix {
             jac_rows: jr.to_vec(),
             row_norms: vec![0.0; n],
             order,
+            active: vec![false; nnz],
+            active_ptr: Vec::with_capacity(n + 1),
+            active_row: Vec::with_capacity(nnz),
+            active_val: Vec::with_capacity(nnz),
+            active_entry: Vec::with_capacity(nnz),
+            inactive: Vec::with_capacity(nnz),
             pivoting: PivotingLu::with_dim(n, 4 * nnz),
             refactor: StaticLu::with_dim(n),
             supernodal: None,
@@ -209,14 +230,10 @@ impl NewtonMatrix {
         }
         self.rhs_copy.copy_from_slice(rhs);
         if self.refactor.is_loaded()
+            && self.nonzeros_are_active()
             && self
                 .refactor
-                .refactor(
-                    self.structure.col_ptr(),
-                    self.structure.row_idx(),
-                    &self.values,
-                    self.pivot_tolerance,
-                )
+                .refactor(&self.values, self.pivot_tolerance)
                 .is_ok()
         {
             self.refactor.solve(rhs, &mut self.scratch);
@@ -250,31 +267,68 @@ impl NewtonMatrix {
     /// refactorization then reuses.
     fn pivot(&mut self) -> Result<(), LinearFailure> {
         let (cp, ri) = (self.structure.col_ptr(), self.structure.row_idx());
+        // NaN counts as nonzero, so that the pivoting LU sees it and fails.
+        for (a, &v) in self.active.iter_mut().zip(&self.values) {
+            *a |= v != 0.0;
+        }
+        self.active_ptr.clear();
+        self.active_row.clear();
+        self.active_val.clear();
+        self.active_entry.clear();
+        self.inactive.clear();
+        self.active_ptr.push(0);
+        for j in 0..self.n {
+            for (k, &row) in ri.iter().enumerate().take(cp[j + 1]).skip(cp[j]) {
+                if self.active[k] {
+                    self.active_row.push(row);
+                    self.active_val.push(self.values[k]);
+                    self.active_entry.push(k);
+                } else {
+                    self.inactive.push(k);
+                }
+            }
+            self.active_ptr.push(self.active_row.len());
+        }
         self.pivoting
-            .factor(cp, ri, &self.values, &self.order, PIVOT_PREFERENCE)
+            .factor(
+                &self.active_ptr,
+                &self.active_row,
+                &self.active_val,
+                &self.order,
+                PIVOT_PREFERENCE,
+            )
             .map_err(|_| LinearFailure::Singular)?;
         let p = &self.pivoting;
         self.refactor.load_structure(
             &p.row_step,
             &self.order,
+            (&self.active_ptr, &self.active_entry, &self.active_row),
             (&p.l_ptr, &p.l_row),
             (&p.u_ptr, &p.u_row),
         );
         // Same pivots: only an exactly zero (or non-finite) pivot fails.
         self.refactor
-            .refactor(cp, ri, &self.values, 0.0)
+            .refactor(&self.values, 0.0)
             .map_err(|_| LinearFailure::Singular)
+    }
+
+    /// Whether the current pivot sequence's patterns cover the matrix:
+    /// every entry outside the active set is exactly zero (a zero written
+    /// outside the patterns of `L` and `U` leaves the refactorization's
+    /// scratch untouched).
+    fn nonzeros_are_active(&self) -> bool {
+        self.inactive.iter().all(|&k| self.values[k] == 0.0)
     }
 
     /// `|H x - b|_inf / (|H|_inf |x|_inf + |b|_inf)` with `b` in `rhs_copy`.
     fn backward_error(&mut self, x: &[f64]) -> f64 {
         let r = &mut self.scratch;
         r.copy_from_slice(&self.rhs_copy);
-        let (cp, ri) = (self.structure.col_ptr(), self.structure.row_idx());
-        for j in 0..self.n {
-            let xj = x[j];
+        // The other entries are zero (checked before refactorizing).
+        let (cp, ri) = (&self.active_ptr, &self.active_row);
+        for (j, &xj) in x.iter().enumerate() {
             for k in cp[j]..cp[j + 1] {
-                r[ri[k]] -= self.values[k] * xj;
+                r[ri[k]] -= self.values[self.active_entry[k]] * xj;
             }
         }
         // `f64::max` drops a NaN operand; these maxima must keep it.

@@ -170,19 +170,6 @@ impl PivotingLu {
         }
         debug_assert_eq!(self.u_ptr.len(), n + 1);
         self.preferred.copy_from_slice(&self.next_preferred);
-        self.preferred.copy_from_slice(&self.next_preferred);
-        if std::env::var("GNE_DEBUG").is_ok() {
-            let off = order
-                .iter()
-                .enumerate()
-                .filter(|&(j, &c)| self.row_step[c] != j)
-                .count();
-            eprintln!(
-                "pivoting: n {n}, off-diagonal pivots {off}, L {} U {}",
-                self.l_row.len(),
-                self.u_row.len()
-            );
-        }
         for r in &mut self.l_row {
             *r = self.row_step[*r];
         }

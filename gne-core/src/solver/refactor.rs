@@ -18,6 +18,12 @@ pub(crate) struct StaticLu {
     row_position: Vec<usize>,
     /// Original column eliminated at each step (`Q`).
     step_column: Vec<usize>,
+    /// The matrix entries the patterns cover, by step: index into the
+    /// values, and row as a pivot position (so that loading a column is
+    /// one gather and one scatter).
+    a_ptr: Vec<usize>,
+    a_entry: Vec<usize>,
+    a_pos: Vec<usize>,
     /// Strictly lower part of `L` (unit diagonal), by step, rows as pivot positions.
     l_ptr: Vec<usize>,
     l_row: Vec<usize>,
@@ -53,12 +59,16 @@ impl StaticLu {
 
     /// Takes the pivot order and the patterns of `L` and `U` from a
     /// pivoting factorization. `l` and `u` are CSC `(col_ptr, row_idx)` with
-    /// rows given as pivot positions (faer's simplicial factors: unit
-    /// diagonal first in each column of `L`, diagonal last in `U`).
+    /// rows given as pivot positions (entries on the diagonal are ignored).
+    /// `a` is `(col_ptr, entry, row_idx)`: the entries of the matrix that
+    /// the patterns were computed from, as indices into the values later
+    /// passed to [`StaticLu::refactor`], by original column; every other
+    /// entry must then be zero.
     pub(crate) fn load_structure(
         &mut self,
         row_position: &[usize],
         step_column: &[usize],
+        a: (&[usize], &[usize], &[usize]),
         l: (&[usize], &[usize]),
         u: (&[usize], &[usize]),
     ) {
@@ -67,6 +77,17 @@ impl StaticLu {
         self.row_position.extend_from_slice(row_position);
         self.step_column.clear();
         self.step_column.extend_from_slice(step_column);
+        self.a_ptr.clear();
+        self.a_entry.clear();
+        self.a_pos.clear();
+        self.a_ptr.push(0);
+        for &c in step_column {
+            let range = a.0[c]..a.0[c + 1];
+            self.a_entry.extend_from_slice(&a.1[range.clone()]);
+            self.a_pos
+                .extend(a.2[range].iter().map(|&r| self.row_position[r]));
+            self.a_ptr.push(self.a_entry.len());
+        }
         self.l_ptr.clear();
         self.l_row.clear();
         self.u_ptr.clear();
@@ -97,16 +118,11 @@ impl StaticLu {
         self.loaded = true;
     }
 
-    /// Recomputes the factors of the CSC matrix `(col_ptr, row_idx, values)`.
-    /// A pivot is rejected if it is zero, non-finite, or smaller than
-    /// `tolerance` times the largest entry below it.
-    pub(crate) fn refactor(
-        &mut self,
-        col_ptr: &[usize],
-        row_idx: &[usize],
-        values: &[f64],
-        tolerance: f64,
-    ) -> Result<(), PivotRejected> {
+    /// Recomputes the factors from the matrix's `values` (indexed as the
+    /// entries given to [`StaticLu::load_structure`]). A pivot is rejected
+    /// if it is zero, non-finite, or smaller than `tolerance` times the
+    /// largest entry below it.
+    pub(crate) fn refactor(&mut self, values: &[f64], tolerance: f64) -> Result<(), PivotRejected> {
         debug_assert!(self.loaded);
         let n = self.n;
         assert!(
@@ -118,16 +134,16 @@ impl StaticLu {
                 && self.u_ptr.len() == n + 1
                 && self.l_val.len() == self.l_row.len()
                 && self.u_val.len() == self.u_row.len()
-                && col_ptr.len() == n + 1
-                && row_idx.len() == values.len()
+                && self.a_ptr.len() == n + 1
+                && self.a_entry.iter().all(|&k| k < values.len())
         );
         debug_assert!(self.l_row.iter().chain(&self.u_row).all(|&i| i < n));
         debug_assert!(self.row_position.iter().all(|&i| i < n));
         let work = self.work.as_mut_slice();
         for j in 0..n {
-            let c = self.step_column[j];
-            for k in col_ptr[c]..col_ptr[c + 1] {
-                work[self.row_position[row_idx[k]]] = values[k];
+            let range = self.a_ptr[j]..self.a_ptr[j + 1];
+            for (&k, &i) in self.a_entry[range.clone()].iter().zip(&self.a_pos[range]) {
+                work[i] = values[k];
             }
             let (u_start, u_end) = (self.u_ptr[j], self.u_ptr[j + 1]);
             for q in u_start..u_end {
@@ -238,8 +254,15 @@ mod tests {
         // Structure of L (with unit diagonal) and U (diagonal last).
         let l = ([0usize, 2, 4, 5], [0usize, 1, 1, 2, 2]);
         let u = ([0usize, 1, 3, 5], [0usize, 0, 1, 1, 2]);
-        lu.load_structure(&[0, 1, 2], &[0, 1, 2], (&l.0, &l.1), (&u.0, &u.1));
-        lu.refactor(&col_ptr, &row_idx, &values, 0.0).unwrap();
+        let entries = [0, 1, 2, 3, 4, 5, 6];
+        lu.load_structure(
+            &[0, 1, 2],
+            &[0, 1, 2],
+            (&col_ptr, &entries, &row_idx),
+            (&l.0, &l.1),
+            (&u.0, &u.1),
+        );
+        lu.refactor(&values, 0.0).unwrap();
         let mut x = [1.0, 2.0, 3.0];
         let mut scratch = [0.0; 3];
         lu.solve(&mut x, &mut scratch);
@@ -251,10 +274,7 @@ mod tests {
         }
         // A tiny pivot relative to the column is rejected.
         let bad = [1e-9, 2.0, 1.0, 5.0, 3.0, 1.0, 6.0];
-        assert_eq!(
-            lu.refactor(&col_ptr, &row_idx, &bad, 1e-3),
-            Err(PivotRejected)
-        );
+        assert_eq!(lu.refactor(&bad, 1e-3), Err(PivotRejected));
         assert!(lu.work.iter().all(|&w| w == 0.0), "scratch is left clean");
     }
 }
