@@ -165,27 +165,29 @@ impl StaticLu {
             }
             let pivot = work[j];
             work[j] = 0.0;
-            let lower = &self.l_row[self.l_ptr[j]..self.l_ptr[j + 1]];
-            // `f64::max` would drop a NaN below the pivot: keep it, and reject.
-            let largest = lower
-                .iter()
-                .fold(0.0, |m, &i| max_keep_nan(m, work[i].abs()));
+            let range = self.l_ptr[j]..self.l_ptr[j + 1];
+            let lower = &self.l_row[range.clone()];
+            // One pass scales the column, clears the scratch and finds the
+            // largest entry (the values are discarded if the pivot is
+            // rejected). `f64::max` would drop a NaN below the pivot: keep
+            // it, and reject.
+            let inverse = 1.0 / pivot;
+            let mut largest = 0.0;
+            for (l, &i) in self.l_val[range].iter_mut().zip(lower) {
+                // SAFETY: as in the update above.
+                let x = unsafe { work.get_unchecked_mut(i) };
+                largest = max_keep_nan(largest, x.abs());
+                *l = *x * inverse;
+                *x = 0.0;
+            }
             if pivot == 0.0
                 || !pivot.is_finite()
                 || !largest.is_finite()
                 || pivot.abs() < tolerance * largest
             {
-                for &i in lower {
-                    work[i] = 0.0;
-                }
                 return Err(PivotRejected);
             }
             self.u_diag[j] = pivot;
-            let inverse = 1.0 / pivot;
-            for (q, &i) in (self.l_ptr[j]..).zip(lower) {
-                self.l_val[q] = work[i] * inverse;
-                work[i] = 0.0;
-            }
         }
         Ok(())
     }
