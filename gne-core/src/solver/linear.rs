@@ -423,3 +423,59 @@ impl Supernodal {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Solves with `H = J` (alpha = 0, beta = 1) and checks `|H x - b|`.
+    fn solve_and_check(matrix: &mut NewtonMatrix, pattern: &JacobianPattern, jac: &[f64]) {
+        let n = pattern.dim();
+        matrix.assemble(&vec![0.0; n], &vec![1.0; n], jac, 0.0);
+        let b: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
+        let mut x = b.clone();
+        matrix.factor_and_solve(&mut x, false).unwrap();
+        let mut r = b;
+        for (k, (i, j)) in pattern.entries().enumerate() {
+            r[i] -= jac[k] * x[j];
+        }
+        assert!(max_abs(&r) < 1e-12, "residual {r:?}");
+    }
+
+    /// An entry that was zero when the pivot sequence was chosen, and so
+    /// left out of the factors' patterns, forces a new pivoting
+    /// factorization when it becomes nonzero.
+    #[test]
+    fn entries_that_become_nonzero_are_not_lost() {
+        let n = 4;
+        let entries: Vec<(usize, usize)> =
+            (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).collect();
+        let pattern = JacobianPattern::from_entries(n, &entries).unwrap();
+        let mut matrix = NewtonMatrix::new(&pattern).unwrap();
+        // Diagonal (with one off-diagonal pair) first, then dense.
+        let sparse: Vec<f64> = pattern
+            .entries()
+            .map(|(i, j)| match (i, j) {
+                _ if i == j => 2.0 + i as f64,
+                (0, 3) | (3, 0) => 1.0,
+                _ => 0.0,
+            })
+            .collect();
+        let dense: Vec<f64> = pattern
+            .entries()
+            .map(|(i, j)| {
+                if i == j {
+                    5.0
+                } else {
+                    1.0 / (1 + i + 2 * j) as f64
+                }
+            })
+            .collect();
+        solve_and_check(&mut matrix, &pattern, &sparse);
+        let sparse_nnz = matrix.factor_nnz();
+        solve_and_check(&mut matrix, &pattern, &dense);
+        assert!(matrix.factor_nnz() > sparse_nnz);
+        // The active set only grows: the sparse matrix refactorizes.
+        solve_and_check(&mut matrix, &pattern, &sparse);
+    }
+}
