@@ -211,3 +211,30 @@ fn straight_equilibria_are_certified_and_aggressiveness_pays() {
         "{costs:?}"
     );
 }
+
+/// Regression: the cold L-track solve with the horizon across a join, for
+/// alpha 0.2, 1 and 5, converges with the default settings. With alpha = 5
+/// it takes ~55 iterations through nonsmooth regions, and a Jacobian-reusing
+/// step accepted by the non-monotone line search while the merit grew once
+/// sent it to the iteration limit.
+#[test]
+fn cold_l_track_solves_across_a_join_converge() {
+    let track = Track::l_track();
+    let init = [
+        gne_examples::bicycle::initial_state(&track, 1.7, 0.0, 1.5),
+        gne_examples::bicycle::initial_state(&track, 1.2, 0.1, 1.8),
+    ];
+    let mut solver = GameSolver::new(RacingGame::new(track, init, [2.85, 3.0], 10));
+    let structure = solver.structure().unwrap().clone();
+    let rollout = zero_input_rollout(
+        &solver.game().model(),
+        &structure.blocks,
+        structure.num_vars(),
+    );
+    for alpha in [0.2, 1.0, 5.0] {
+        let weights = SharedWeights::per_player(&structure, &[1.0, alpha]).unwrap();
+        let s = solver.solve(&weights, Start::Primal(&rollout)).unwrap();
+        assert!(s.is_solved(), "alpha {alpha}: {:?}", s.report.status);
+        assert!(s.report.residual <= 1e-8);
+    }
+}

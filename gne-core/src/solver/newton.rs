@@ -376,9 +376,14 @@ impl Solver {
                 try_jacobian_first,
                 &mut counts,
             );
+            // A stale Jacobian must earn its keep: a full step that at least
+            // halves the merit (the non-monotone Armijo test alone would let
+            // it increase).
             let reuse_failed = jacobian_age > 0
                 && match outcome {
-                    LineSearch::Accepted { step, .. } => step < 1.0,
+                    LineSearch::Accepted { step, merit: m, .. } => {
+                        step < 1.0 || m.is_nan() || m > 0.5 * merit
+                    }
                     LineSearch::Failed { .. } => true,
                 };
             if reuse_failed {
