@@ -506,41 +506,12 @@ fn tiny_linear_algebra(c: &mut Criterion) {
     group.finish();
 }
 
-/// Records every point where a solve evaluates the Jacobian, to replay the
-/// Newton matrices of that solve.
-struct Recorder<'a, P: Mcp> {
-    inner: &'a mut P,
-    points: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)>,
-}
-
-impl<P: Mcp> Mcp for Recorder<'_, P> {
-    fn dim(&self) -> usize {
-        self.inner.dim()
-    }
-    fn lower(&self) -> &[f64] {
-        self.inner.lower()
-    }
-    fn upper(&self) -> &[f64] {
-        self.inner.upper()
-    }
-    fn pattern(&self) -> &JacobianPattern {
-        self.inner.pattern()
-    }
-    fn residual(&mut self, z: &[f64], f: &mut [f64]) {
-        self.inner.residual(z, f)
-    }
-    fn residual_and_jacobian(&mut self, z: &[f64], f: &mut [f64], jac: &mut [f64]) {
-        self.inner.residual_and_jacobian(z, f, jac);
-        self.points.push((z.to_vec(), f.to_vec(), jac.to_vec()));
-    }
-}
-
 /// One factorization and solve of the Newton matrix (through the
 /// `bench_hook`), on the matrices of a cold solve of the racing-shaped MCP
 /// at horizons 10 to 80, cycling through the solve's iterates so that
 /// rejected pivot sequences are counted as often as the solve meets them.
 fn newton_lu(c: &mut Criterion) {
-    use gne_core::solver::bench_hook::NewtonBench;
+    use gne_core::solver::bench_hook::{NewtonBench, Recorder};
     use std::time::{Duration, Instant};
 
     let mut group = c.benchmark_group("newton_lu");

@@ -15,42 +15,13 @@
 use std::time::Instant;
 
 use gne_core::game::{GameSolver, SharedWeights};
-use gne_core::mcp::{JacobianPattern, Mcp};
-use gne_core::solver::bench_hook::NewtonBench;
+use gne_core::mcp::Mcp;
+use gne_core::solver::bench_hook::{NewtonBench, Recorder};
 use gne_core::solver::{Solver, SolverSettings};
 use gne_examples::racing::RacingGame;
 use gne_examples::racing::plan::zero_input_rollout;
 use gne_examples::racing::sweep::qualitative_initial_states;
 use gne_examples::track::Track;
-
-/// Passes an MCP through, keeping a copy of every point where the Jacobian
-/// is evaluated.
-struct Recorder<'a, P: Mcp> {
-    inner: &'a mut P,
-    points: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)>,
-}
-
-impl<P: Mcp> Mcp for Recorder<'_, P> {
-    fn dim(&self) -> usize {
-        self.inner.dim()
-    }
-    fn lower(&self) -> &[f64] {
-        self.inner.lower()
-    }
-    fn upper(&self) -> &[f64] {
-        self.inner.upper()
-    }
-    fn pattern(&self) -> &JacobianPattern {
-        self.inner.pattern()
-    }
-    fn residual(&mut self, z: &[f64], f: &mut [f64]) {
-        self.inner.residual(z, f)
-    }
-    fn residual_and_jacobian(&mut self, z: &[f64], f: &mut [f64], jac: &mut [f64]) {
-        self.inner.residual_and_jacobian(z, f, jac);
-        self.points.push((z.to_vec(), f.to_vec(), jac.to_vec()));
-    }
-}
 
 fn main() {
     let reps: usize = std::env::args().nth(1).map_or(200, |s| s.parse().unwrap());

@@ -6,7 +6,7 @@
 use super::SolverError;
 use super::fischer::{Bounds, DegenerateScratch, NcpFunction, row_scalings};
 use super::linear::NewtonMatrix;
-use crate::mcp::JacobianPattern;
+use crate::mcp::{JacobianPattern, Mcp};
 
 /// The Newton matrix `H = diag(alpha) + diag(beta) J + mu I` of the default
 /// Fischer-Burmeister reformulation (row scaling floor 1), built from points
@@ -84,5 +84,36 @@ impl NewtonBench {
     /// Multiply-adds of one refactorization with the current pivot sequence.
     pub fn multiply_adds(&self) -> usize {
         self.matrix.multiply_adds()
+    }
+}
+
+/// Passes an MCP through, keeping a copy `(z, F, J)` of every point where the
+/// Jacobian is evaluated, to replay a solve's Newton matrices.
+pub struct Recorder<'a, P: Mcp> {
+    /// The recorded problem.
+    pub inner: &'a mut P,
+    /// Every `(z, F(z), J(z))` in the order the solver asked for them.
+    pub points: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)>,
+}
+
+impl<P: Mcp> Mcp for Recorder<'_, P> {
+    fn dim(&self) -> usize {
+        self.inner.dim()
+    }
+    fn lower(&self) -> &[f64] {
+        self.inner.lower()
+    }
+    fn upper(&self) -> &[f64] {
+        self.inner.upper()
+    }
+    fn pattern(&self) -> &JacobianPattern {
+        self.inner.pattern()
+    }
+    fn residual(&mut self, z: &[f64], f: &mut [f64]) {
+        self.inner.residual(z, f)
+    }
+    fn residual_and_jacobian(&mut self, z: &[f64], f: &mut [f64], jac: &mut [f64]) {
+        self.inner.residual_and_jacobian(z, f, jac);
+        self.points.push((z.to_vec(), f.to_vec(), jac.to_vec()));
     }
 }
