@@ -11,7 +11,7 @@ use gne_core::game::{GameSolver, KktSystem, SharedWeights, Start};
 use gne_core::mcp::Mcp;
 use gne_examples::bicycle::{initial_state, simulate};
 use gne_examples::racing::RacingGame;
-use gne_examples::racing::plan::{shifted_start, zero_input_rollout};
+use gne_examples::racing::plan::{first_input, shifted_start, zero_input_rollout};
 use gne_examples::racing::sweep::qualitative_initial_states;
 use gne_examples::track::Track;
 
@@ -57,13 +57,7 @@ fn shifted_instance(
     let track = game.track.clone();
     let mut next = game.init;
     for (car, state) in next.iter_mut().enumerate() {
-        let u = first
-            .blocks
-            .iter()
-            .find(|b| b.player == car && b.name == "u")
-            .and_then(|b| b.index(0, 0))
-            .map(|i| [first.x[i], first.x[i + 1]])
-            .expect("inputs");
+        let u = first_input(&first.blocks, &first.x, car).expect("inputs");
         *state = simulate(&track, *state, u, 0.1, 10);
     }
     solver.game_mut().init = next;

@@ -10,7 +10,7 @@
 use gne_core::game::{GameSolver, SharedWeights, Start};
 use gne_examples::bicycle::{initial_state, simulate};
 use gne_examples::racing::RacingGame;
-use gne_examples::racing::plan::{shifted_start, zero_input_rollout};
+use gne_examples::racing::plan::{first_input, shifted_start, zero_input_rollout};
 use gne_examples::racing::sweep::qualitative_initial_states;
 use gne_examples::track::Track;
 
@@ -52,13 +52,7 @@ fn main() -> Result<(), gne_core::game::GameError> {
                 let game = solver.game();
                 let mut next = game.init;
                 for (car, state) in next.iter_mut().enumerate() {
-                    let u = cold
-                        .blocks
-                        .iter()
-                        .find(|b| b.player == car && b.name == "u")
-                        .and_then(|b| b.index(0, 0))
-                        .map(|i| [cold.x[i], cold.x[i + 1]])
-                        .expect("inputs");
+                    let u = first_input(&cold.blocks, &cold.x, car).expect("inputs");
                     *state = simulate(&game.track, *state, u, 0.1, 10);
                 }
                 solver.game_mut().init = next;

@@ -7,7 +7,7 @@ use std::time::Instant;
 use gne_core::game::{GameError, GameSolution, GameSolver, SharedWeights, Start, VariableBlock};
 
 use super::game::{RacingGame, RelaxedRacingGame};
-use super::plan::{shift_primal, shifted_start, zero_input_rollout};
+use super::plan::{first_input, shift_primal, shifted_start, zero_input_rollout};
 use crate::sim::{CarController, ControlStep, ControllerError, JointState, SolveOutcome};
 
 /// A car that plays the racing game each period.
@@ -67,12 +67,7 @@ impl GameController {
 
     /// This car's first input of primal plan `x`.
     fn first_input(&self, x: &[f64]) -> [f64; 2] {
-        let u = self
-            .blocks
-            .iter()
-            .find(|b| b.player == self.car && b.name == "u")
-            .and_then(|b| b.index(0, 0));
-        u.map_or([0.0, 0.0], |i| [x[i], x[i + 1]])
+        first_input(&self.blocks, x, self.car).unwrap_or([0.0, 0.0])
     }
 
     /// Solves the exact game, then the relaxed one; updates the plan.

@@ -161,6 +161,17 @@ pub fn shift_primal(model: &RacingModel<'_>, blocks: &[VariableBlock], x: &mut [
     }
 }
 
+/// Car `car`'s first planned input `[a, delta]` in the primal point `x`
+/// (blocks as in the game's structure), or `None` if the game has no input
+/// block `u` for that car.
+pub fn first_input(blocks: &[VariableBlock], x: &[f64], car: usize) -> Option<[f64; 2]> {
+    blocks
+        .iter()
+        .find(|b| b.player == car && b.name == "u")
+        .and_then(|b| b.index(0, 0))
+        .map(|i| [x[i], x[i + 1]])
+}
+
 /// A previous exact solution shifted by one stage, as the full warm start
 /// (primal and multipliers) of the next period's exact game: the primal as
 /// in [`shift_primal`], each car's dynamics multipliers (six per stage) and
