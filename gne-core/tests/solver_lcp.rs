@@ -4,7 +4,7 @@
 //! complementarity conditions themselves.
 
 use gne_core::mcp::{ClosureMcp, JacobianPattern, natural_residual};
-use gne_core::solver::{Solver, SolverSettings};
+use gne_core::solver::{Solver, SolverSettings, StepKind};
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -214,12 +214,19 @@ fn random_box_mcps_with_mixed_bounds_match_enumeration() {
     }
 }
 
-#[test]
-fn badly_scaled_obstacle_lcp_matches_projected_sor_with_and_without_row_scaling() {
-    // 1-D membrane -u'' = f with 1/h^2 entries (about 4e3), pushed down onto
-    // an obstacle below and held under a ceiling above: a box LCP with a
-    // symmetric M-matrix, which projected SOR solves independently.
-    let n = 60;
+/// A 1-D membrane `-u'' = f` with `1/h^2` entries (about 4e3), pushed down
+/// onto an obstacle below and held under a ceiling above: a box LCP
+/// `(M, q, l, u)` with a symmetric M-matrix, and its solution by projected
+/// SOR (an independent method).
+struct Membrane {
+    m: DMatrix<f64>,
+    q: DVector<f64>,
+    l: Vec<f64>,
+    u: Vec<f64>,
+    truth: Vec<f64>,
+}
+
+fn membrane(n: usize) -> Membrane {
     let h = 1.0 / (n + 1) as f64;
     let mut m = DMatrix::zeros(n, n);
     for i in 0..n {
@@ -254,7 +261,20 @@ fn badly_scaled_obstacle_lcp_matches_projected_sor_with_and_without_row_scaling(
         contact > 0 && contact < n,
         "the obstacle must be partly in contact ({contact})"
     );
+    Membrane { m, q, l, u, truth }
+}
 
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn badly_scaled_obstacle_lcp_matches_projected_sor_with_and_without_row_scaling() {
+    let n = 60;
+    let Membrane { m, q, l, u, truth } = membrane(n);
     for floor in [Some(1.0), None] {
         let settings = SolverSettings {
             row_scaling_floor: floor,
@@ -265,15 +285,64 @@ fn badly_scaled_obstacle_lcp_matches_projected_sor_with_and_without_row_scaling(
         let mut solver = Solver::new(&JacobianPattern::dense(n), settings).unwrap();
         let report = solver.solve(&mut problem, &vec![0.0; n]).unwrap();
         assert!(report.is_solved(), "{floor:?}: {:?}", report.status);
-        let error = report
-            .z
-            .iter()
-            .zip(&truth)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
+        let error = distance(&report.z, &truth);
         assert!(
             error < 1e-7,
             "{floor:?}: distance to the PSOR solution {error}"
         );
     }
+}
+
+#[test]
+fn active_set_step_solves_an_lcp_in_one_step_from_a_start_that_knows_its_active_set() {
+    // Near the solution, with the contact set right, the active-set step
+    // solves the linear system of that set: the PSOR solution, at once.
+    let n = 60;
+    let Membrane { m, q, l, u, truth } = membrane(n);
+    let f = &m * DVector::from_column_slice(&truth) + &q;
+    let on_bound = |i: usize| truth[i] == l[i] || truth[i] == u[i];
+    let margin = (0..n)
+        .map(|i| {
+            if on_bound(i) {
+                f[i].abs()
+            } else {
+                (truth[i] - l[i]).min(u[i] - truth[i])
+            }
+        })
+        .fold(f64::INFINITY, f64::min);
+    assert!(margin > 1e-3, "strictly complementary (margin {margin})");
+    // Off the solution in the free variables only, by far less than the margin.
+    let start: Vec<f64> = (0..n)
+        .map(|i| {
+            if on_bound(i) {
+                truth[i]
+            } else {
+                truth[i] + 1e-8 * ((i % 7) as f64 - 3.0)
+            }
+        })
+        .collect();
+
+    let settings = SolverSettings {
+        active_set_steps: Some(0.5),
+        record_log: true,
+        ..Default::default()
+    };
+    let mut problem = affine_mcp(m.clone(), q.clone(), l.clone(), u.clone());
+    let mut solver = Solver::new(&JacobianPattern::dense(n), settings).unwrap();
+    let report = solver.solve(&mut problem, &start).unwrap();
+    assert!(report.is_solved(), "{:?}", report.status);
+    assert_eq!(report.iterations, 1, "{:?}", report.log);
+    assert_eq!(report.log[1].step, StepKind::ActiveSet);
+    let error = distance(&report.z, &truth);
+    assert!(error < 1e-9, "distance to the PSOR solution {error}");
+
+    // From far away the step is tried but not taken unless it pays; the
+    // solve still ends at the PSOR solution.
+    let report = solver.solve(&mut problem, &vec![0.0; n]).unwrap();
+    assert!(report.is_solved(), "{:?}", report.status);
+    let error = distance(&report.z, &truth);
+    assert!(
+        error < 1e-7,
+        "from zero: distance to the PSOR solution {error}"
+    );
 }

@@ -226,6 +226,14 @@ fn invalid_settings_are_errors_at_construction_and_at_solve() {
             reformulation: Reformulation::PenalizedFischerBurmeister { lambda: 0.0 },
             ..Default::default()
         },
+        SolverSettings {
+            active_set_steps: Some(1.0),
+            ..Default::default()
+        },
+        SolverSettings {
+            active_set_steps: Some(f64::NAN),
+            ..Default::default()
+        },
     ];
     for settings in cases {
         let err = Solver::new(&pattern, settings.clone()).unwrap_err();

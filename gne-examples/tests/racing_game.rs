@@ -6,6 +6,7 @@ use gne_core::game::{
     CertificateSettings, GameSolver, KktSystem, SharedWeights, Start, certify_solution,
 };
 use gne_core::mcp::Mcp;
+use gne_core::solver::StepKind;
 use gne_examples::bicycle::{rk4_step, simulate};
 use gne_examples::racing::plan::{shifted_start, zero_input_rollout};
 use gne_examples::racing::sweep::qualitative_initial_states;
@@ -164,6 +165,7 @@ fn shifted_start_moves_every_stage_one_earlier() {
     let sigma = layout.sigma_range();
     assert_eq!(z[sigma.start], first.z()[sigma.start + 1]);
     // The shifted start is a good start: the solve converges, and fast.
+    solver.settings_mut().solver.record_log = true;
     let warm = solver.solve(&weights, Start::Full(&z)).unwrap();
     assert!(warm.is_solved());
     assert!(
@@ -172,6 +174,33 @@ fn shifted_start_moves_every_stage_one_earlier() {
         warm.report.iterations,
         first.report.iterations
     );
+    // A full start takes active-set steps by default; without them the
+    // same start reaches the same equilibrium.
+    assert!(
+        warm.report
+            .log
+            .iter()
+            .any(|r| r.step == StepKind::ActiveSet),
+        "{:?}",
+        warm.report.log
+    );
+    solver.settings_mut().full_start_active_set_steps = None;
+    let plain = solver.solve(&weights, Start::Full(&z)).unwrap();
+    assert!(plain.is_solved());
+    assert!(
+        plain
+            .report
+            .log
+            .iter()
+            .all(|r| r.step != StepKind::ActiveSet)
+    );
+    let gap = warm
+        .x
+        .iter()
+        .zip(&plain.x)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(gap < 1e-7, "the two warm solves differ by {gap}");
 }
 
 #[test]

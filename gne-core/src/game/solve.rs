@@ -23,11 +23,41 @@ pub enum Start<'a> {
 }
 
 /// Settings of a [`GameSolver`].
-#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+///
+/// ```
+/// use gne_core::game::GameSolverSettings;
+/// // Active-set steps from every start, not only from full warm starts.
+/// let mut settings = GameSolverSettings::default();
+/// settings.solver.active_set_steps = Some(0.5);
+/// settings.full_start_active_set_steps = None;
+/// ```
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct GameSolverSettings {
     /// Settings of the MCP solver. Default: [`SolverSettings::default`]
     /// (natural residual `1e-8`, 100 iterations).
     pub solver: SolverSettings,
+    /// [`SolverSettings::active_set_steps`] for solves from
+    /// [`Start::Full`] (a previous solution: a shifted plan, the last point
+    /// of a sweep), in place of `solver.active_set_steps`; `None` uses
+    /// `solver.active_set_steps` for every start. Default `Some(0.5)`.
+    ///
+    /// A full start usually knows the active set already, and the
+    /// active-set step then takes it in one step: on the racing benches the
+    /// warm straight solve goes from 6 to 3 iterations (0.45 to 0.26 ms),
+    /// and `gne study --races 100` from a median solve of 1.68 to 1.27 ms
+    /// with the same 9 failures in 8 000 solves. From primal and cold starts
+    /// the step is off by default: there it raised the study's failures to
+    /// 19-23 (docs/performance.md).
+    pub full_start_active_set_steps: Option<f64>,
+}
+
+impl Default for GameSolverSettings {
+    fn default() -> Self {
+        Self {
+            solver: SolverSettings::default(),
+            full_start_active_set_steps: Some(0.5),
+        }
+    }
 }
 
 struct Cache<K> {
@@ -249,7 +279,11 @@ impl<G: Game> GameSolver<G> {
     ) -> Result<GameSolution, GameError> {
         weights.check_shape(&cache.structure)?;
         cache.asm.set_weights(weights)?;
-        cache.solver.settings_mut().clone_from(&settings.solver);
+        let solver_settings = cache.solver.settings_mut();
+        solver_settings.clone_from(&settings.solver);
+        if let (Start::Full(_), Some(ratio)) = (start, settings.full_start_active_set_steps) {
+            solver_settings.active_set_steps = Some(ratio);
+        }
         // Move the assembly into a system borrowing the game, and back.
         let asm = std::mem::replace(&mut cache.asm, KktAssembly::placeholder());
         let mut system = KktSystem::from_assembly(game, asm);

@@ -78,6 +78,9 @@ struct Workspace {
     restart_z: Vec<f64>,
     /// Row norms of the Jacobian (the stale-scaling test).
     norms: Vec<f64>,
+    /// The Newton matrix weights of the active-set step.
+    active_alpha: Vec<f64>,
+    active_beta: Vec<f64>,
 }
 
 impl Workspace {
@@ -104,6 +107,8 @@ impl Workspace {
             best_merit: f64::INFINITY,
             restart_z: vec![0.0; n],
             norms: vec![0.0; n],
+            active_alpha: vec![0.0; n],
+            active_beta: vec![0.0; n],
         }
     }
 
@@ -451,6 +456,7 @@ impl Solver {
 
         let mut mu = 0.0f64;
         let mut last_step_full_newton = false;
+        let mut last_step_active_set = false;
         // Iterations since the Jacobian in `w.jac` was evaluated (at `w.z`
         // when 0). Only `jacobian_reuse_ratio` makes it positive.
         let mut jacobian_age = 0usize;
@@ -500,7 +506,7 @@ impl Solver {
 
             // A chord step: the Jacobian is reused, and so are the weights
             // and the factors of the last Newton matrix; only F is new.
-            let chord = jacobian_age > 0 && settings.chord_steps;
+            let chord = jacobian_age > 0 && settings.chord_steps && !last_step_active_set;
             if !chord {
                 fischer::row_scalings(
                     ncp,
@@ -523,145 +529,157 @@ impl Solver {
                 &mut w.gradient,
             );
 
-            // Newton direction, regularised when singular or not a descent direction.
-            let mut used_mu = mu;
-            let mut step_kind = StepKind::Gradient;
-            if chord {
-                for (d, &p) in w.direction.iter_mut().zip(&w.phi) {
-                    *d = -p;
+            // The active-set step is tried where it is likely to be taken:
+            // at the start (a warm start may already know the active set)
+            // and after a full step (the iterate is in Newton's region),
+            // with the Jacobian of this point. It must cut the merit by
+            // `ratio` outright: against the non-monotone reference it led
+            // the cold racing solves astray.
+            let try_active_set = jacobian_age == 0
+                && (last_step_full_newton || counts.iterations == first_iteration);
+            let active = match settings.active_set_steps {
+                Some(ratio) if try_active_set => {
+                    active_set_trial(problem, &mut self.matrix, ncp, settings, w, counts)
+                        .filter(|&m| m <= ratio * merit)
+                        .map(|m| LineSearch::Accepted {
+                            step: 1.0,
+                            trials: 1,
+                            merit: m,
+                            jacobian_done: false,
+                        })
                 }
-                // With the same matrix in the gradient, the slope is -|Phi|^2:
-                // a descent direction whenever the solve is finite.
-                if self
-                    .matrix
-                    .solve_with_last_factors(&mut w.direction, settings.supernodal_lu)
-                    .is_ok()
-                    && dot(&w.gradient, &w.direction) < 0.0
-                {
-                    step_kind = StepKind::Newton;
-                }
-            }
-            if !chord {
-                loop {
-                    self.matrix.assemble(&w.alpha, &w.beta, &w.jac, used_mu);
+                _ => None,
+            };
+            let mut used_mu = 0.0;
+            let mut step_kind = StepKind::ActiveSet;
+            let mut outcome;
+            if let Some(accepted) = active {
+                outcome = accepted;
+            } else {
+                // Newton direction, regularised when singular or not a descent direction.
+                used_mu = mu;
+                step_kind = StepKind::Gradient;
+                if chord {
                     for (d, &p) in w.direction.iter_mut().zip(&w.phi) {
                         *d = -p;
                     }
-                    counts.factorizations += 1;
-                    let solved = self
+                    // With the same matrix in the gradient, the slope is -|Phi|^2:
+                    // a descent direction whenever the solve is finite.
+                    if self
                         .matrix
-                        .factor_and_solve(&mut w.direction, settings.supernodal_lu);
-                    if solved == Ok(Factorization::Pivoted) {
-                        counts.pivoted += 1;
+                        .solve_with_last_factors(&mut w.direction, settings.supernodal_lu)
+                        .is_ok()
+                        && dot(&w.gradient, &w.direction) < 0.0
+                    {
+                        step_kind = StepKind::Newton;
                     }
-                    if solved.is_ok() {
-                        let slope = dot(&w.gradient, &w.direction);
-                        let size = norm2(&w.direction);
-                        let absolute =
-                            slope <= -settings.descent_rho * size.powf(settings.descent_power);
-                        let angle = settings.descent_angle > 0.0
-                            && slope <= -settings.descent_angle * norm2(&w.gradient) * size;
-                        if absolute || angle {
-                            step_kind = StepKind::Newton;
+                }
+                if !chord {
+                    loop {
+                        self.matrix.assemble(&w.alpha, &w.beta, &w.jac, used_mu);
+                        for (d, &p) in w.direction.iter_mut().zip(&w.phi) {
+                            *d = -p;
+                        }
+                        counts.factorizations += 1;
+                        let solved = self
+                            .matrix
+                            .factor_and_solve(&mut w.direction, settings.supernodal_lu);
+                        if solved == Ok(Factorization::Pivoted) {
+                            counts.pivoted += 1;
+                        }
+                        if solved.is_ok() {
+                            let slope = dot(&w.gradient, &w.direction);
+                            let size = norm2(&w.direction);
+                            let absolute =
+                                slope <= -settings.descent_rho * size.powf(settings.descent_power);
+                            let angle = settings.descent_angle > 0.0
+                                && slope <= -settings.descent_angle * norm2(&w.gradient) * size;
+                            if absolute || angle {
+                                step_kind = StepKind::Newton;
+                                break;
+                            }
+                        }
+                        used_mu = if used_mu == 0.0 {
+                            settings.regularization_initial
+                        } else {
+                            used_mu * settings.regularization_increase
+                        };
+                        if used_mu > settings.regularization_max {
                             break;
                         }
                     }
-                    used_mu = if used_mu == 0.0 {
-                        settings.regularization_initial
+                }
+                if step_kind == StepKind::Gradient {
+                    used_mu = 0.0;
+                    for (d, &g) in w.direction.iter_mut().zip(&w.gradient) {
+                        *d = -g;
+                    }
+                }
+                // Keep a successful regularisation for the next iteration, smaller.
+                mu = if step_kind == StepKind::Newton && used_mu > 0.0 {
+                    let next = used_mu * settings.regularization_decrease;
+                    if next < settings.regularization_initial {
+                        0.0
                     } else {
-                        used_mu * settings.regularization_increase
-                    };
-                    if used_mu > settings.regularization_max {
-                        break;
+                        next
                     }
-                }
-            }
-            if step_kind == StepKind::Gradient {
-                used_mu = 0.0;
-                for (d, &g) in w.direction.iter_mut().zip(&w.gradient) {
-                    *d = -g;
-                }
-            }
-            // Keep a successful regularisation for the next iteration, smaller.
-            mu = if step_kind == StepKind::Newton && used_mu > 0.0 {
-                let next = used_mu * settings.regularization_decrease;
-                if next < settings.regularization_initial {
-                    0.0
                 } else {
-                    next
-                }
-            } else {
-                0.0
-            };
-
-            if jacobian_age > 0 && step_kind != StepKind::Newton {
-                // The stale Jacobian gave no Newton step: evaluate it here
-                // and redo the iteration.
-                refresh_jacobian(problem, ncp, w, counts, &mut merit);
-                jacobian_ok = all_finite(&w.jac);
-                jacobian_age = 0;
-                w.merit_history.pop();
-                continue;
-            }
-            // With reuse on, the Jacobian is evaluated after a step only if
-            // the step turns out not to qualify for reuse.
-            let try_jacobian_first = last_step_full_newton
-                && step_kind == StepKind::Newton
-                && settings.jacobian_reuse_ratio.is_none();
-            let first_min_step = if step_kind == StepKind::Newton {
-                settings.newton_min_step_length
-            } else {
-                settings.min_step_length
-            };
-            let mut outcome = line_search(
-                problem,
-                ncp,
-                settings,
-                w,
-                (reference, merit),
-                first_min_step,
-                try_jacobian_first,
-                counts,
-            );
-            // A stale Jacobian must earn its keep: a full step that at least
-            // halves the merit (the non-monotone Armijo test alone would let
-            // it increase).
-            let reuse_failed = jacobian_age > 0
-                && match outcome {
-                    LineSearch::Accepted { step, merit: m, .. } => {
-                        step < 1.0 || m.is_nan() || m > 0.5 * merit
-                    }
-                    LineSearch::Failed { .. } => true,
+                    0.0
                 };
-            if reuse_failed {
-                refresh_jacobian(problem, ncp, w, counts, &mut merit);
-                jacobian_ok = all_finite(&w.jac);
-                jacobian_age = 0;
-                w.merit_history.pop();
-                continue;
-            }
-            if matches!(outcome, LineSearch::Failed { .. }) && step_kind == StepKind::Newton {
-                // A Newton step that only works when very short is a poor
-                // direction (often near a kink of the merit): try the gradient.
-                std::mem::swap(&mut w.direction, &mut w.newton_direction);
-                for (d, &g) in w.direction.iter_mut().zip(&w.gradient) {
-                    *d = -g;
+
+                if jacobian_age > 0 && step_kind != StepKind::Newton {
+                    // The stale Jacobian gave no Newton step: evaluate it here
+                    // and redo the iteration.
+                    refresh_jacobian(problem, ncp, w, counts, &mut merit);
+                    jacobian_ok = all_finite(&w.jac);
+                    jacobian_age = 0;
+                    w.merit_history.pop();
+                    continue;
                 }
+                // With reuse on, the Jacobian is evaluated after a step only if
+                // the step turns out not to qualify for reuse.
+                let try_jacobian_first = last_step_full_newton
+                    && step_kind == StepKind::Newton
+                    && settings.jacobian_reuse_ratio.is_none();
+                let first_min_step = if step_kind == StepKind::Newton {
+                    settings.newton_min_step_length
+                } else {
+                    settings.min_step_length
+                };
                 outcome = line_search(
                     problem,
                     ncp,
                     settings,
                     w,
                     (reference, merit),
-                    settings.min_step_length,
-                    false,
+                    first_min_step,
+                    try_jacobian_first,
                     counts,
                 );
-                if matches!(outcome, LineSearch::Failed { .. })
-                    && settings.min_step_length < settings.newton_min_step_length
-                {
-                    // Last resort: the Newton direction down to the smallest step.
+                // A stale Jacobian must earn its keep: a full step that at least
+                // halves the merit (the non-monotone Armijo test alone would let
+                // it increase).
+                let reuse_failed = jacobian_age > 0
+                    && match outcome {
+                        LineSearch::Accepted { step, merit: m, .. } => {
+                            step < 1.0 || m.is_nan() || m > 0.5 * merit
+                        }
+                        LineSearch::Failed { .. } => true,
+                    };
+                if reuse_failed {
+                    refresh_jacobian(problem, ncp, w, counts, &mut merit);
+                    jacobian_ok = all_finite(&w.jac);
+                    jacobian_age = 0;
+                    w.merit_history.pop();
+                    continue;
+                }
+                if matches!(outcome, LineSearch::Failed { .. }) && step_kind == StepKind::Newton {
+                    // A Newton step that only works when very short is a poor
+                    // direction (often near a kink of the merit): try the gradient.
                     std::mem::swap(&mut w.direction, &mut w.newton_direction);
+                    for (d, &g) in w.direction.iter_mut().zip(&w.gradient) {
+                        *d = -g;
+                    }
                     outcome = line_search(
                         problem,
                         ncp,
@@ -672,9 +690,25 @@ impl Solver {
                         false,
                         counts,
                     );
-                } else {
-                    step_kind = StepKind::Gradient;
-                    used_mu = 0.0;
+                    if matches!(outcome, LineSearch::Failed { .. })
+                        && settings.min_step_length < settings.newton_min_step_length
+                    {
+                        // Last resort: the Newton direction down to the smallest step.
+                        std::mem::swap(&mut w.direction, &mut w.newton_direction);
+                        outcome = line_search(
+                            problem,
+                            ncp,
+                            settings,
+                            w,
+                            (reference, merit),
+                            settings.min_step_length,
+                            false,
+                            counts,
+                        );
+                    } else {
+                        step_kind = StepKind::Gradient;
+                        used_mu = 0.0;
+                    }
                 }
             }
             let previous_merit = merit;
@@ -699,7 +733,7 @@ impl Solver {
             std::mem::swap(&mut w.f, &mut w.f_trial);
             std::mem::swap(&mut w.phi, &mut w.phi_trial);
             let reuse = !jacobian_done
-                && step_kind == StepKind::Newton
+                && matches!(step_kind, StepKind::Newton | StepKind::ActiveSet)
                 && step == 1.0
                 && jacobian_age < settings.max_jacobian_reuse
                 && settings
@@ -715,7 +749,10 @@ impl Solver {
             }
             jacobian_ok = all_finite(&w.jac);
             counts.iterations += 1;
-            last_step_full_newton = step_kind == StepKind::Newton && step == 1.0;
+            last_step_full_newton =
+                matches!(step_kind, StepKind::Newton | StepKind::ActiveSet) && step == 1.0;
+            // Its factors are not those of a Fischer-Burmeister matrix.
+            last_step_active_set = step_kind == StepKind::ActiveSet;
             residual = natural_residual(&w.bounds.lower, &w.bounds.upper, &w.z, &w.f);
             w.note_if_best(residual, merit);
             let stalled = residual > settings.tolerance && stall.stalled(step, merit, settings);
@@ -855,6 +892,57 @@ fn push_merit(history: &mut Vec<f64>, merit: f64, memory: usize) {
         history.remove(0);
     }
     history.push(merit);
+}
+
+/// The active-set step of [`SolverSettings::active_set_steps`] from `w.z`
+/// (a semismooth Newton step on the scaled natural map
+/// `min(z - l, s F)`, in effect a primal-dual active-set step): variables
+/// whose `z - s F` is at or beyond a bound are put on it, the others solve
+/// their rows of `J d = -F`. The trial point `w.z + d` (not projected: the
+/// line search does not project either) is left in `w.z_trial`,
+/// `w.f_trial`, `w.phi_trial`; returns its merit if the step and the merit
+/// are finite.
+fn active_set_trial<P: Mcp + ?Sized>(
+    problem: &mut P,
+    matrix: &mut NewtonMatrix,
+    ncp: NcpFunction,
+    settings: &SolverSettings,
+    w: &mut Workspace,
+    counts: &mut Counts,
+) -> Option<f64> {
+    let b = &w.bounds;
+    for i in 0..w.z.len() {
+        let (z, s) = (w.z[i], b.scale[i]);
+        let predicted = z - s * w.f[i];
+        let bound = if predicted <= b.lower[i] {
+            Some(b.lower[i])
+        } else if predicted >= b.upper[i] {
+            Some(b.upper[i])
+        } else {
+            None
+        };
+        // Rows of H = diag(alpha) + diag(beta) J: e_i on a bound, s J_i off.
+        (w.active_alpha[i], w.active_beta[i], w.direction[i]) = match bound {
+            Some(bound) => (1.0, 0.0, bound - z),
+            None => (0.0, s, -s * w.f[i]),
+        };
+    }
+    matrix.assemble(&w.active_alpha, &w.active_beta, &w.jac, 0.0);
+    counts.factorizations += 1;
+    let solved = matrix.factor_and_solve(&mut w.direction, settings.supernodal_lu);
+    if solved == Ok(Factorization::Pivoted) {
+        counts.pivoted += 1;
+    }
+    if solved.is_err() || !all_finite(&w.direction) {
+        return None;
+    }
+    for ((zt, &z), &d) in w.z_trial.iter_mut().zip(&w.z).zip(&w.direction) {
+        *zt = z + d;
+    }
+    problem.residual(&w.z_trial, &mut w.f_trial);
+    counts.residuals += 1;
+    let merit = fischer::evaluate_phi(ncp, &w.bounds, &w.z_trial, &w.f_trial, &mut w.phi_trial);
+    merit.is_finite().then_some(merit)
 }
 
 /// Backtracking Armijo search along `w.direction` from `w.z`, with a

@@ -65,6 +65,9 @@ pub enum StepKind {
     Newton,
     /// The steepest-descent direction `-grad psi` of the merit function.
     Gradient,
+    /// The natural-map (active-set) Newton step, taken in full
+    /// (see [`SolverSettings::active_set_steps`](super::SolverSettings::active_set_steps)).
+    ActiveSet,
 }
 
 /// One iteration of the solver, recorded when `record_log` is set.

@@ -161,6 +161,25 @@ pub struct SolverSettings {
     /// cold L-track solve 1.5x slower (6.6 vs 4.3 ms; more iterations that
     /// each cost more than the factorization saved).
     pub chord_steps: bool,
+    /// Active-set steps: at the start and after each full step, first try
+    /// the Newton step of the scaled natural map `min(z - l, s F)` (a
+    /// primal-dual active-set step), which puts the variables it predicts
+    /// active exactly on their bounds and solves `J d = -F` in the other
+    /// rows; take it if it cuts the merit to at most this fraction,
+    /// otherwise take the Fischer-Burmeister step as usual (the trial costs
+    /// one factorization and one residual). `None` (the default) never
+    /// tries it; [`GameSolverSettings::full_start_active_set_steps`]
+    /// turns it on for a game's warm starts.
+    ///
+    /// From a point that knows the active set it converges in one or two
+    /// steps where the Fischer-Burmeister step takes several; from far away
+    /// it is rarely accepted, and on the racing study from primal starts it
+    /// led more solves to fail (docs/performance.md). It does not make the
+    /// iteration counts of obstacle problems mesh-independent: the active
+    /// set there still moves by one node per step.
+    ///
+    /// [`GameSolverSettings::full_start_active_set_steps`]: crate::game::GameSolverSettings::full_start_active_set_steps
+    pub active_set_steps: Option<f64>,
     /// Stall detection: this many consecutive iterations with steps shorter
     /// than `stall_step` and a merit decrease below `stall_decrease` (as a
     /// fraction) end the solve as [`Stalled`](super::SolveStatus::Stalled).
@@ -287,6 +306,7 @@ impl Default for SolverSettings {
             jacobian_reuse_ratio: Some(0.01),
             max_jacobian_reuse: 4,
             chord_steps: false,
+            active_set_steps: None,
             stall_iterations: 10,
             stall_step: 1e-3,
             stall_decrease: 0.1,
@@ -314,6 +334,11 @@ impl SolverSettings {
             && !(r > 0.0 && r < 1.0)
         {
             return bad("jacobian_reuse_ratio", r, "in (0, 1)");
+        }
+        if let Some(r) = self.active_set_steps
+            && !(r > 0.0 && r < 1.0)
+        {
+            return bad("active_set_steps", r, "in (0, 1)");
         }
         if !(self.stall_step > 0.0 && self.stall_step <= 1.0) {
             return bad("stall_step", self.stall_step, "in (0, 1]");
