@@ -3,7 +3,10 @@
 mod common;
 
 use common::*;
-use gne_core::game::{Game, GameSolver, SharedWeights, Start, SweepPass, SweepSettings, sweep};
+use gne_core::game::{
+    Game, GameSolver, GameSolverSettings, SharedWeights, Start, SweepPass, SweepSettings, sweep,
+};
+use gne_core::solver::StepKind;
 
 fn log_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     (0..n)
@@ -82,7 +85,34 @@ fn harker_continuation_stays_on_the_segment() {
         both_directions: true,
         ..Default::default()
     };
+    solver.settings_mut().solver.record_log = true;
     let result = sweep(&mut solver, &weights, Start::Full(&z0), &settings).unwrap();
+    // Continuation stays on its branch: no active-set steps in the passes,
+    // and the solver's own setting is back afterwards.
+    assert!(result.points.iter().all(|p| {
+        p.solution
+            .report
+            .log
+            .iter()
+            .all(|r| r.step != StepKind::ActiveSet)
+    }));
+    assert_eq!(
+        solver.settings().full_start_active_set_steps,
+        GameSolverSettings::default().full_start_active_set_steps
+    );
+    // (Which is not vacuous: asked to keep them, the passes take some.)
+    let keep = SweepSettings {
+        active_set_steps: true,
+        ..settings.clone()
+    };
+    let kept = sweep(&mut solver, &weights, Start::Full(&z0), &keep).unwrap();
+    assert!(kept.points.iter().any(|p| {
+        p.solution
+            .report
+            .log
+            .iter()
+            .any(|r| r.step == StepKind::ActiveSet)
+    }));
     for point in result
         .pass(SweepPass::Forward)
         .chain(result.pass(SweepPass::Backward))

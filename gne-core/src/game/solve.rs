@@ -37,9 +37,11 @@ pub struct GameSolverSettings {
     /// (natural residual `1e-8`, 100 iterations).
     pub solver: SolverSettings,
     /// [`SolverSettings::active_set_steps`] for solves from
-    /// [`Start::Full`] (a previous solution: a shifted plan, the last point
-    /// of a sweep), in place of `solver.active_set_steps`; `None` uses
-    /// `solver.active_set_steps` for every start. Default `Some(0.5)`.
+    /// [`Start::Full`] (a previous solution, e.g. a shifted plan), in place
+    /// of `solver.active_set_steps`; `None` uses `solver.active_set_steps`
+    /// for every start. Default `Some(0.5)`. A [`sweep`](super::sweep)
+    /// turns it off in its passes (see
+    /// [`SweepSettings::active_set_steps`](super::SweepSettings::active_set_steps)).
     ///
     /// A full start usually knows the active set already, and the
     /// active-set step then takes it in one step: on the racing benches the

@@ -19,6 +19,13 @@ pub struct SweepSettings {
     /// Certify every converged point with these settings; `None` skips
     /// certificates. Default `Some(CertificateSettings::default())`.
     pub certificate: Option<CertificateSettings>,
+    /// Keep the solver's active-set steps from full starts
+    /// ([`GameSolverSettings::full_start_active_set_steps`](super::GameSolverSettings::full_start_active_set_steps))
+    /// in the continuation passes. Default `false`: a continuation should
+    /// stay on its branch, and an active-set step can jump to another
+    /// equilibrium (on the racing curve sweep, one point of the car 1
+    /// inside branch came out on the car 2 inside branch with it).
+    pub active_set_steps: bool,
 }
 
 impl Default for SweepSettings {
@@ -27,6 +34,7 @@ impl Default for SweepSettings {
             both_directions: true,
             cold_starts: false,
             certificate: Some(CertificateSettings::default()),
+            active_set_steps: false,
         }
     }
 }
@@ -98,6 +106,21 @@ impl Sweep {
 /// The first [`GameError`] of a solve or certificate (weights that do not fit
 /// the game, a bad start); solves that do not converge are recorded, not errors.
 pub fn sweep<G: Game>(
+    solver: &mut GameSolver<G>,
+    weights: &[SharedWeights],
+    start: Start<'_>,
+    settings: &SweepSettings,
+) -> Result<Sweep, GameError> {
+    let own = solver.settings().full_start_active_set_steps;
+    if !settings.active_set_steps {
+        solver.settings_mut().full_start_active_set_steps = None;
+    }
+    let result = sweep_passes(solver, weights, start, settings);
+    solver.settings_mut().full_start_active_set_steps = own;
+    result
+}
+
+fn sweep_passes<G: Game>(
     solver: &mut GameSolver<G>,
     weights: &[SharedWeights],
     start: Start<'_>,

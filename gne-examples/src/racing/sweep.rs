@@ -288,6 +288,7 @@ pub fn run_sweep(config: &SweepConfig) -> Result<SweepReport, GameError> {
         both_directions: true,
         cold_starts: false,
         certificate: None,
+        active_set_steps: false,
     };
     let mut solved: Vec<(SweepPass, f64, GameSolution)> = Vec::new();
     for seed in &seeds {
