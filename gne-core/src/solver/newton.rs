@@ -457,6 +457,11 @@ impl Solver {
         let mut mu = 0.0f64;
         let mut last_step_full_newton = false;
         let mut last_step_active_set = false;
+        // Once a trial is rejected its active-set guess is wrong and the
+        // attempt goes on without it: retrying after each later full step
+        // cost the L-track warm solve 3 wasted factorizations, and the study
+        // a failure and about 10% of its median (docs/solver.md).
+        let mut active_rejected = false;
         // Iterations since the Jacobian in `w.jac` was evaluated (at `w.z`
         // when 0). Only `jacobian_reuse_ratio` makes it positive.
         let mut jacobian_age = 0usize;
@@ -536,17 +541,20 @@ impl Solver {
             // `ratio` outright: against the non-monotone reference it led
             // the cold racing solves astray.
             let try_active_set = jacobian_age == 0
-                && (last_step_full_newton || counts.iterations == first_iteration);
+                && (last_step_full_newton || counts.iterations == first_iteration)
+                && !active_rejected;
             let active = match settings.active_set_steps {
                 Some(ratio) if try_active_set => {
-                    active_set_trial(problem, &mut self.matrix, ncp, settings, w, counts)
-                        .filter(|&m| m <= ratio * merit)
-                        .map(|m| LineSearch::Accepted {
-                            step: 1.0,
-                            trials: 1,
-                            merit: m,
-                            jacobian_done: false,
-                        })
+                    let trial =
+                        active_set_trial(problem, &mut self.matrix, ncp, settings, w, counts)
+                            .filter(|&m| m <= ratio * merit);
+                    active_rejected = trial.is_none();
+                    trial.map(|m| LineSearch::Accepted {
+                        step: 1.0,
+                        trials: 1,
+                        merit: m,
+                        jacobian_done: false,
+                    })
                 }
                 _ => None,
             };

@@ -161,7 +161,8 @@ pub struct SolverSettings {
     /// cold L-track solve 1.5x slower (6.6 vs 4.3 ms; more iterations that
     /// each cost more than the factorization saved).
     pub chord_steps: bool,
-    /// Active-set steps: at the start and after each full step, first try
+    /// Active-set steps: at the start and after each full step (until one
+    /// is rejected), first try
     /// the Newton step of the scaled natural map `min(z - l, s F)` (a
     /// primal-dual active-set step), which puts the variables it predicts
     /// active exactly on their bounds and solves `J d = -F` in the other
