@@ -162,13 +162,12 @@ pub struct SolverSettings {
     /// each cost more than the factorization saved).
     pub chord_steps: bool,
     /// Active-set steps: at the start and after each full step (until one
-    /// is rejected), first try
-    /// the Newton step of the scaled natural map `min(z - l, s F)` (a
-    /// primal-dual active-set step), which puts the variables it predicts
-    /// active exactly on their bounds and solves `J d = -F` in the other
-    /// rows; take it if it cuts the merit to at most this fraction,
-    /// otherwise take the Fischer-Burmeister step as usual (the trial costs
-    /// one factorization and one residual). `None` (the default) never
+    /// is rejected), first try the Newton step of the scaled natural map
+    /// `min(z - l, s F)` (a primal-dual active-set step), which puts the
+    /// variables it predicts active exactly on their bounds and solves
+    /// `J d = -F` in the other rows; take it if it cuts the merit to at most
+    /// this fraction, otherwise take the Fischer-Burmeister step as usual
+    /// (the trial costs one factorization and one residual). `None` (the default) never
     /// tries it; [`GameSolverSettings::full_start_active_set_steps`]
     /// turns it on for a game's warm starts.
     ///
