@@ -45,11 +45,11 @@ pub struct GameSolverSettings {
     ///
     /// A full start usually knows the active set already, and the
     /// active-set step then takes it in one step: on the racing benches the
-    /// warm straight solve goes from 6 to 3 iterations (0.45 to 0.26 ms),
-    /// and `gne study --races 100` from a median solve of 1.68 to 1.27 ms
-    /// with the same 9 failures in 8 000 solves. From primal and cold starts
-    /// the step is off by default: there it raised the study's failures to
-    /// 19-23 (docs/performance.md).
+    /// warm straight solve goes from 6 to 3 iterations (about half the
+    /// time), and `gne study --races 100` takes 0.7-0.85x the median solve
+    /// time, with 8 failed solves of 8 000 instead of 9. From primal and
+    /// cold starts the step is off by default: there it raised the study's
+    /// failures to 19-23 (docs/performance.md).
     pub full_start_active_set_steps: Option<f64>,
 }
 

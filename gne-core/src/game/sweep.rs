@@ -24,7 +24,9 @@ pub struct SweepSettings {
     /// in the continuation passes. Default `false`: a continuation should
     /// stay on its branch, and an active-set step can jump to another
     /// equilibrium (on the racing curve sweep, one point of the car 1
-    /// inside branch came out on the car 2 inside branch with it).
+    /// inside branch came out on the car 2 inside branch with it). The MCP
+    /// solver's own `SolverSettings::active_set_steps`, if set, applies
+    /// regardless.
     pub active_set_steps: bool,
 }
 
