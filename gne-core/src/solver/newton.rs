@@ -78,9 +78,6 @@ struct Workspace {
     restart_z: Vec<f64>,
     /// Row norms of the Jacobian (the stale-scaling test).
     norms: Vec<f64>,
-    /// The Newton matrix weights of the active-set step.
-    active_alpha: Vec<f64>,
-    active_beta: Vec<f64>,
 }
 
 impl Workspace {
@@ -107,8 +104,6 @@ impl Workspace {
             best_merit: f64::INFINITY,
             restart_z: vec![0.0; n],
             norms: vec![0.0; n],
-            active_alpha: vec![0.0; n],
-            active_beta: vec![0.0; n],
         }
     }
 
@@ -512,27 +507,6 @@ impl Solver {
             // A chord step: the Jacobian is reused, and so are the weights
             // and the factors of the last Newton matrix; only F is new.
             let chord = jacobian_age > 0 && settings.chord_steps && !last_step_active_set;
-            if !chord {
-                fischer::row_scalings(
-                    ncp,
-                    &w.bounds,
-                    &w.z,
-                    &w.f,
-                    &self.pattern,
-                    &w.jac,
-                    &mut w.alpha,
-                    &mut w.beta,
-                    &mut w.kinks,
-                );
-            }
-            fischer::merit_gradient(
-                &self.pattern,
-                &w.jac,
-                &w.alpha,
-                &w.beta,
-                &w.phi,
-                &mut w.gradient,
-            );
 
             // The active-set step is tried where it is likely to be taken:
             // at the start (a warm start may already know the active set)
@@ -564,6 +538,29 @@ impl Solver {
             if let Some(accepted) = active {
                 outcome = accepted;
             } else {
+                // The Fischer-Burmeister step: its weights (also read by a
+                // later chord step) and the merit's gradient.
+                if !chord {
+                    fischer::row_scalings(
+                        ncp,
+                        &w.bounds,
+                        &w.z,
+                        &w.f,
+                        &self.pattern,
+                        &w.jac,
+                        &mut w.alpha,
+                        &mut w.beta,
+                        &mut w.kinks,
+                    );
+                }
+                fischer::merit_gradient(
+                    &self.pattern,
+                    &w.jac,
+                    &w.alpha,
+                    &w.beta,
+                    &w.phi,
+                    &mut w.gradient,
+                );
                 // Newton direction, regularised when singular or not a descent direction.
                 used_mu = mu;
                 step_kind = StepKind::Gradient;
@@ -759,7 +756,8 @@ impl Solver {
             counts.iterations += 1;
             last_step_full_newton =
                 matches!(step_kind, StepKind::Newton | StepKind::ActiveSet) && step == 1.0;
-            // Its factors are not those of a Fischer-Burmeister matrix.
+            // Its factors and weights are not those of a Fischer-Burmeister
+            // matrix, which a chord step would reuse.
             last_step_active_set = step_kind == StepKind::ActiveSet;
             residual = natural_residual(&w.bounds.lower, &w.bounds.upper, &w.z, &w.f);
             w.note_if_best(residual, merit);
@@ -909,7 +907,8 @@ fn push_merit(history: &mut Vec<f64>, merit: f64, memory: usize) {
 /// their rows of `J d = -F`. The trial point `w.z + d` (not projected: the
 /// line search does not project either) is left in `w.z_trial`,
 /// `w.f_trial`, `w.phi_trial`; returns its merit if the step and the merit
-/// are finite.
+/// are finite. Overwrites `w.alpha`, `w.beta` (the Fischer-Burmeister
+/// weights, computed after it when the step is not taken).
 fn active_set_trial<P: Mcp + ?Sized>(
     problem: &mut P,
     matrix: &mut NewtonMatrix,
@@ -930,12 +929,12 @@ fn active_set_trial<P: Mcp + ?Sized>(
             None
         };
         // Rows of H = diag(alpha) + diag(beta) J: e_i on a bound, s J_i off.
-        (w.active_alpha[i], w.active_beta[i], w.direction[i]) = match bound {
+        (w.alpha[i], w.beta[i], w.direction[i]) = match bound {
             Some(bound) => (1.0, 0.0, bound - z),
             None => (0.0, s, -s * w.f[i]),
         };
     }
-    matrix.assemble(&w.active_alpha, &w.active_beta, &w.jac, 0.0);
+    matrix.assemble(&w.alpha, &w.beta, &w.jac, 0.0);
     counts.factorizations += 1;
     let solved = matrix.factor_and_solve(&mut w.direction, settings.supernodal_lu);
     if solved == Ok(Factorization::Pivoted) {
