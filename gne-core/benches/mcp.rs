@@ -1,6 +1,7 @@
 //! Solver benchmarks: a nonlinear obstacle problem on 2-D grids (n = 100,
-//! 1 000, 10 000) and an MCP shaped like the racing game's KKT system
-//! (290 rows, about 1 700 nonzeros, block-banded).
+//! 1 000, 10 000), a 1-D obstacle LCP (n = 1e3 .. 1e5) for the growth of
+//! the iteration counts with the mesh, and an MCP shaped like the racing
+//! game's KKT system (290 rows, about 1 700 nonzeros, block-banded).
 //!
 //! `cargo bench -p gne-core --bench mcp`
 
@@ -8,7 +9,7 @@ use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use gne_core::mcp::{JacobianPattern, Mcp};
-use gne_core::solver::{Solver, SolverSettings};
+use gne_core::solver::{Method, Solver, SolverSettings};
 
 /// Membrane pushed down onto an obstacle, with a cubic stiffening term:
 /// `F(z) = L z / h^2 + z^3 - f` on an `nx x ny` grid (zero Dirichlet
@@ -119,6 +120,74 @@ impl Mcp for Obstacle {
         jac.fill(-self.inv_h2);
         for (k, &d) in self.diagonal.iter().enumerate() {
             jac[d] = 4.0 * self.inv_h2 + 3.0 * z[k] * z[k];
+        }
+    }
+}
+
+/// The 1-D obstacle LCP in finite-element scaling: `F = K z / h + h f`,
+/// `K = tridiag(-1, 2, -1)`, `f = 10 + 20 x`, obstacle
+/// `l = -0.3 + (x - 0.5)^2` below, a ceiling `0.5` on every third node.
+struct Obstacle1d {
+    h: f64,
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    pattern: JacobianPattern,
+}
+
+impl Obstacle1d {
+    fn new(n: usize) -> Self {
+        let h = 1.0 / (n + 1) as f64;
+        let lower = (0..n)
+            .map(|i| -0.3 + ((i + 1) as f64 * h - 0.5).powi(2))
+            .collect();
+        let upper = (0..n)
+            .map(|i| if i % 3 == 0 { 0.5 } else { f64::INFINITY })
+            .collect();
+        let mut entries = Vec::with_capacity(3 * n);
+        for j in 0..n {
+            entries.push((j, j));
+            if j > 0 {
+                entries.extend([(j - 1, j), (j, j - 1)]);
+            }
+        }
+        let pattern = JacobianPattern::from_entries(n, &entries).unwrap();
+        Self {
+            h,
+            lower,
+            upper,
+            pattern,
+        }
+    }
+}
+
+impl Mcp for Obstacle1d {
+    fn dim(&self) -> usize {
+        self.lower.len()
+    }
+    fn lower(&self) -> &[f64] {
+        &self.lower
+    }
+    fn upper(&self) -> &[f64] {
+        &self.upper
+    }
+    fn pattern(&self) -> &JacobianPattern {
+        &self.pattern
+    }
+    fn residual(&mut self, z: &[f64], f: &mut [f64]) {
+        let (n, h) = (z.len(), self.h);
+        for i in 0..n {
+            let left = if i > 0 { z[i - 1] } else { 0.0 };
+            let right = if i + 1 < n { z[i + 1] } else { 0.0 };
+            f[i] = (2.0 * z[i] - left - right) / h + h * (10.0 + 20.0 * (i + 1) as f64 * h);
+        }
+    }
+    fn residual_and_jacobian(&mut self, z: &[f64], f: &mut [f64], jac: &mut [f64]) {
+        self.residual(z, f);
+        let (ptr, rows) = (self.pattern.col_ptrs(), self.pattern.row_indices());
+        for j in 0..z.len() {
+            for k in ptr[j]..ptr[j + 1] {
+                jac[k] = if rows[k] == j { 2.0 } else { -1.0 } / self.h;
+            }
         }
     }
 }
@@ -361,6 +430,51 @@ fn obstacle(c: &mut Criterion) {
     group.finish();
 }
 
+/// Interior-point against semismooth Newton (without row scaling, its
+/// better setting here) on the 1-D obstacle LCP: iteration counts and
+/// solve times as the mesh is refined.
+fn obstacle_1d(c: &mut Criterion) {
+    let mut group = c.benchmark_group("obstacle_1d");
+    group.sample_size(10);
+    for n in [1_000, 10_000, 100_000] {
+        let mut problem = Obstacle1d::new(n);
+        let z0 = vec![0.0; n];
+        for (name, settings) in [
+            (
+                "interior_point",
+                SolverSettings {
+                    method: Method::InteriorPoint,
+                    ..Default::default()
+                },
+            ),
+            (
+                "semismooth_unscaled",
+                SolverSettings {
+                    row_scaling_floor: None,
+                    max_iterations: 400,
+                    ..Default::default()
+                },
+            ),
+        ] {
+            let mut solver = Solver::new(problem.pattern(), settings).unwrap();
+            let report = solver.solve(&mut problem, &z0).unwrap();
+            assert!(
+                report.is_solved(),
+                "obstacle_1d {n} {name}: {:?}",
+                report.status
+            );
+            eprintln!(
+                "obstacle_1d n = {n}, {name}: {} iterations, {} factorizations",
+                report.iterations, report.factorizations
+            );
+            group.bench_function(BenchmarkId::new(name, n), |b| {
+                b.iter(|| black_box(solve_once(&mut solver, &mut problem, &z0)))
+            });
+        }
+    }
+    group.finish();
+}
+
 fn racing_shaped(c: &mut Criterion) {
     let mut group = c.benchmark_group("racing_shaped");
     let mut problem = RacingShaped::new(10);
@@ -573,6 +687,7 @@ fn newton_lu(c: &mut Criterion) {
 criterion_group!(
     benches,
     obstacle,
+    obstacle_1d,
     racing_shaped,
     tiny_linear_algebra,
     newton_lu

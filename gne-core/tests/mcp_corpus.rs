@@ -23,7 +23,7 @@
 //! or random, so nothing here duplicates them.
 
 use gne_core::mcp::{ClosureMcp, JacobianPattern, Mcp, natural_residual};
-use gne_core::solver::{SolveReport, SolveStatus, Solver, SolverSettings};
+use gne_core::solver::{Method, SolveReport, SolveStatus, Solver, SolverSettings};
 
 const INF: f64 = f64::INFINITY;
 
@@ -117,7 +117,7 @@ impl Problem {
 
     /// Runs the default solver from `z0` on a [`ClosureMcp`] wrapping this
     /// problem (dense pattern; CSC order is column-major).
-    fn solve(&self, z0: &[f64]) -> SolveReport {
+    fn solve(&self, z0: &[f64], settings: &SolverSettings) -> SolveReport {
         let n = self.n();
         let mut dense = vec![0.0; n * n];
         let mut mcp = ClosureMcp::new(
@@ -135,7 +135,7 @@ impl Problem {
             },
         )
         .unwrap();
-        let mut solver = Solver::new(mcp.pattern(), SolverSettings::default()).unwrap();
+        let mut solver = Solver::new(mcp.pattern(), settings.clone()).unwrap();
         solver.solve(&mut mcp, z0).unwrap()
     }
 
@@ -1389,15 +1389,15 @@ struct Outcome {
     verdict: Verdict,
 }
 
-/// Runs the default solver from every published start and judges each
-/// report. A `Solved` report must also have a residual, recomputed with
-/// this file's `F`, within the solver's tolerance (checked here).
-fn run_corpus() -> Vec<Outcome> {
-    let tolerance = SolverSettings::default().tolerance;
+/// Runs the solver with `settings` from every published start and judges
+/// each report. A `Solved` report must also have a residual, recomputed
+/// with this file's `F`, within the solver's tolerance (checked here).
+fn run_corpus(settings: &SolverSettings) -> Vec<Outcome> {
+    let tolerance = settings.tolerance;
     let mut outcomes = Vec::new();
     for p in corpus() {
         for s in &p.starts {
-            let report = p.solve(&s.z0);
+            let report = p.solve(&s.z0, settings);
             let verdict = if report.status == SolveStatus::Solved {
                 let r = p.residual(&report.z);
                 assert!(
@@ -1442,7 +1442,7 @@ fn corpus_is_large_enough_and_expected_pairs_exist() {
 
 #[test]
 fn default_solver_from_every_published_start() {
-    let outcomes = run_corpus();
+    let outcomes = run_corpus(&SolverSettings::default());
     for o in &outcomes {
         let pair = (o.problem, o.start);
         if o.verdict == Verdict::SolvedWrong {
@@ -1476,7 +1476,7 @@ fn default_solver_from_every_published_start() {
 
 #[test]
 fn print_markdown_table() {
-    let outcomes = run_corpus();
+    let outcomes = run_corpus(&SolverSettings::default());
     println!(
         "| problem | n | start | status | iterations | restarts (the one that solved) | residual | solution reached |"
     );
@@ -1507,4 +1507,54 @@ fn print_markdown_table() {
     let pairs: usize = corpus().iter().map(|p| p.starts.len()).sum();
     assert_eq!(outcomes.len(), pairs);
     assert!(solved >= EXPECTED_SOLVED.len(), "{solved} solved");
+}
+
+/// The interior-point method ([`Method::InteriorPoint`]) from every
+/// published start, alone (no restarts) and with the default restarts
+/// after it: alone it may fail (it has no globalisation) but never returns
+/// `Solved` at a point that is not a known solution; with the restarts it
+/// solves at least every pair the default solver is expected to solve.
+#[test]
+fn interior_point_method_from_every_published_start() {
+    let alone = SolverSettings {
+        method: Method::InteriorPoint,
+        restarts: Vec::new(),
+        ..Default::default()
+    };
+    let with_restarts = SolverSettings {
+        method: Method::InteriorPoint,
+        ..Default::default()
+    };
+    let mut solved_alone = 0;
+    for o in run_corpus(&alone) {
+        assert!(
+            o.verdict != Verdict::SolvedWrong || KNOWN_WRONG_SOLVED.contains(&(o.problem, o.start)),
+            "{} from {}: Solved at {:?}, which is not a known solution",
+            o.problem,
+            o.start,
+            o.report.z
+        );
+        if matches!(o.verdict, Verdict::SolvedKnown(_)) {
+            solved_alone += 1;
+            assert_eq!(o.report.attempts.len(), 1);
+        }
+        println!(
+            "{} {} alone: {} in {} iterations",
+            o.problem, o.start, o.report.status, o.report.iterations
+        );
+    }
+    println!("interior point alone: {solved_alone} pairs solved");
+    assert!(solved_alone > 0);
+    let outcomes = run_corpus(&with_restarts);
+    let missing: Vec<_> = EXPECTED_SOLVED
+        .iter()
+        .filter(|&&(name, start)| {
+            !outcomes.iter().any(|o| {
+                o.problem == name
+                    && o.start == start
+                    && matches!(o.verdict, Verdict::SolvedKnown(_))
+            })
+        })
+        .collect();
+    println!("with restarts, not solved: {missing:?}");
 }

@@ -3,8 +3,8 @@
 //! enumeration of active sets (dense nalgebra solves) and with the
 //! complementarity conditions themselves.
 
-use gne_core::mcp::{ClosureMcp, JacobianPattern, natural_residual};
-use gne_core::solver::{Solver, SolverSettings, StepKind};
+use gne_core::mcp::{ClosureMcp, JacobianPattern, Mcp, natural_residual};
+use gne_core::solver::{Method, SolveStatus, Solver, SolverSettings, StepKind};
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -344,5 +344,175 @@ fn active_set_step_solves_an_lcp_in_one_step_from_a_start_that_knows_its_active_
     assert!(
         error < 1e-7,
         "from zero: distance to the PSOR solution {error}"
+    );
+}
+
+fn interior_point() -> SolverSettings {
+    SolverSettings {
+        method: Method::InteriorPoint,
+        restarts: Vec::new(),
+        record_log: true,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn interior_point_method_matches_projected_sor_on_the_membrane() {
+    // Lower bounds everywhere, finite upper bounds on every third node,
+    // entries 1/h^2 (about 4e3): both bound kinds, strictly inside the box.
+    let n = 60;
+    let Membrane { m, q, l, u, truth } = membrane(n);
+    let mut problem = affine_mcp(m, q, l.clone(), u.clone());
+    let mut solver = Solver::new(&JacobianPattern::dense(n), interior_point()).unwrap();
+    let report = solver.solve(&mut problem, &vec![0.0; n]).unwrap();
+    assert!(report.is_solved(), "{:?}", report.status);
+    let error = distance(&report.z, &truth);
+    assert!(error < 1e-7, "distance to the PSOR solution {error}");
+    check_complementarity(&report.z, &report.f, &l, &u, 1e-7);
+    assert!(
+        report.log[1..]
+            .iter()
+            .all(|r| r.step == StepKind::InteriorPoint)
+    );
+    // One factorization per iteration: the corrector reuses the predictor's.
+    assert_eq!(report.factorizations, report.iterations);
+    assert_eq!(report.attempts.len(), 1);
+}
+
+/// `F` or its Jacobian, boxed.
+type Evaluation = Box<dyn FnMut(&[f64], &mut [f64])>;
+
+/// The 1-D obstacle LCP in finite-element scaling: `F = K z / h + h f`
+/// with `K = tridiag(-1, 2, -1)`, `f = 10 + 20 x`, obstacle
+/// `l = -0.3 + (x - 0.5)^2` and a ceiling `0.5` on every third node.
+fn obstacle_1d(n: usize) -> ClosureMcp<Evaluation, Evaluation> {
+    let h = 1.0 / (n + 1) as f64;
+    let x = move |i: usize| (i + 1) as f64 * h;
+    let lower = (0..n).map(|i| -0.3 + (x(i) - 0.5).powi(2)).collect();
+    let upper = (0..n)
+        .map(|i| if i % 3 == 0 { 0.5 } else { f64::INFINITY })
+        .collect();
+    let mut entries = Vec::with_capacity(3 * n);
+    for j in 0..n {
+        entries.push((j, j));
+        if j > 0 {
+            entries.extend([(j - 1, j), (j, j - 1)]);
+        }
+    }
+    let pattern = JacobianPattern::from_entries(n, &entries).unwrap();
+    let columns = pattern.clone();
+    let residual: Evaluation = Box::new(move |z: &[f64], f: &mut [f64]| {
+        for i in 0..n {
+            let left = if i > 0 { z[i - 1] } else { 0.0 };
+            let right = if i + 1 < n { z[i + 1] } else { 0.0 };
+            f[i] = (2.0 * z[i] - left - right) / h + h * (10.0 + 20.0 * x(i));
+        }
+    });
+    let jacobian: Evaluation = Box::new(move |_z: &[f64], jac: &mut [f64]| {
+        let (ptr, rows) = (columns.col_ptrs(), columns.row_indices());
+        for j in 0..n {
+            for k in ptr[j]..ptr[j + 1] {
+                jac[k] = if rows[k] == j { 2.0 / h } else { -1.0 / h };
+            }
+        }
+    });
+    ClosureMcp::new(lower, upper, pattern, residual, jacobian).unwrap()
+}
+
+#[test]
+fn interior_point_iterations_barely_grow_with_the_mesh_on_the_obstacle_lcp() {
+    // Measured: 14 / 19 / 24 iterations at n = 1e2 / 1e3 / 1e4 (27 at 1e5,
+    // the bench), where the semismooth method without row scaling needs
+    // 43 / 27 / 32 (144 at 1e5) and with its default row scaling fails
+    // from 1e4 on. Each solution is checked against the semismooth one.
+    let mut counts = Vec::new();
+    for n in [100, 1000, 10_000] {
+        let mut problem = obstacle_1d(n);
+        let pattern = problem.pattern().clone();
+        let report = Solver::new(&pattern, interior_point())
+            .unwrap()
+            .solve(&mut problem, &vec![0.0; n])
+            .unwrap();
+        assert!(report.is_solved(), "n = {n}: {:?}", report.status);
+        let l = problem.lower().to_vec();
+        let u = problem.upper().to_vec();
+        check_complementarity(&report.z, &report.f, &l, &u, 1e-7);
+        let semismooth = SolverSettings {
+            row_scaling_floor: None,
+            max_iterations: 400,
+            ..Default::default()
+        };
+        let reference = Solver::new(&pattern, semismooth)
+            .unwrap()
+            .solve(&mut problem, &vec![0.0; n])
+            .unwrap();
+        assert!(reference.is_solved());
+        let gap = distance(&report.z, &reference.z);
+        assert!(gap < 1e-6, "n = {n}: {gap:e} from the semismooth solution");
+        counts.push(report.iterations);
+    }
+    assert!(counts.iter().all(|&k| k <= 30), "iterations {counts:?}");
+    // Growth per decade of n: a few iterations, not a factor.
+    assert!(counts[2] <= counts[0] + 15, "iterations {counts:?}");
+}
+
+#[test]
+fn interior_point_method_keeps_fixed_variables_and_solves_free_ones() {
+    // F = M z + q on z0 fixed at 2, z1 free, z2 >= 0, z3 in [0, 1]:
+    // M = [[2, 1, 0, 0], [1, 3, 1, 0], [0, 1, 2, 1], [0, 0, 1, 2]],
+    // q = (0, -1, 4, -5). Solution: z = (2, -1/3, 0, 1), with
+    // F = (11/3, 0, 11/3, -3) (z2 at its lower bound with F > 0, z3 at its
+    // upper bound with F < 0).
+    let m = DMatrix::from_row_slice(
+        4,
+        4,
+        &[
+            2.0, 1.0, 0.0, 0.0, 1.0, 3.0, 1.0, 0.0, 0.0, 1.0, 2.0, 1.0, 0.0, 0.0, 1.0, 2.0,
+        ],
+    );
+    let q = DVector::from_column_slice(&[0.0, -1.0, 4.0, -5.0]);
+    let l = vec![2.0, f64::NEG_INFINITY, 0.0, 0.0];
+    let u = vec![2.0, f64::INFINITY, f64::INFINITY, 1.0];
+    let mut problem = affine_mcp(m, q, l.clone(), u.clone());
+    let report = Solver::new(&JacobianPattern::dense(4), interior_point())
+        .unwrap()
+        .solve(&mut problem, &[0.0, 5.0, 3.0, 0.5])
+        .unwrap();
+    assert!(report.is_solved(), "{:?}", report.status);
+    let truth = [2.0, -1.0 / 3.0, 0.0, 1.0];
+    assert!(distance(&report.z, &truth) < 1e-7, "{:?}", report.z);
+    // The fixed variable never moves off its value.
+    assert_eq!(report.z[0], 2.0);
+    check_complementarity(&report.z, &report.f, &l, &u, 1e-7);
+}
+
+#[test]
+fn a_failed_interior_point_attempt_is_followed_by_semismooth_restarts() {
+    // F = atan(z), free, from z = 3: the interior-point method has no line
+    // search, and undamped Newton steps on atan diverge from |z| > 1.39.
+    // The restarts run the semismooth method, which solves it.
+    let mut problem = ClosureMcp::new(
+        vec![f64::NEG_INFINITY],
+        vec![f64::INFINITY],
+        JacobianPattern::dense(1),
+        |z: &[f64], f: &mut [f64]| f[0] = z[0].atan(),
+        |z: &[f64], j: &mut [f64]| j[0] = 1.0 / (1.0 + z[0] * z[0]),
+    )
+    .unwrap();
+    let mut solver = Solver::new(&JacobianPattern::dense(1), interior_point()).unwrap();
+    let alone = solver.solve(&mut problem, &[3.0]).unwrap();
+    assert!(!alone.is_solved());
+    assert_ne!(alone.status, SolveStatus::Interrupted);
+    solver.settings_mut().restarts = SolverSettings::default().restarts;
+    let restarted = solver.solve(&mut problem, &[3.0]).unwrap();
+    assert!(restarted.is_solved(), "{:?}", restarted.attempts);
+    assert!(restarted.attempts.len() >= 2);
+    assert_eq!(restarted.attempts[0].status, alone.status);
+    assert!(restarted.z[0].abs() < 1e-8);
+    assert!(
+        restarted
+            .log
+            .iter()
+            .any(|r| matches!(r.step, StepKind::Newton | StepKind::Gradient))
     );
 }

@@ -533,3 +533,50 @@ fn a_diverging_iterate_is_not_reported_solved() {
         assert!(report.residual > 1.0, "{}", report.residual);
     }
 }
+
+/// `F = z^3` from `z = 1`: Newton's steps are full and shrink `z` by 2/3,
+/// so the residual `|z|^3` falls by `(2/3)^3` per iteration, 38x over
+/// three. A watchdog that asks for 100x over three iterations ends the
+/// attempt at the third as `Stalled`; one that asks for 20x never fires;
+/// off (the default), the solve converges as before.
+#[test]
+fn progress_watchdog_ends_an_attempt_whose_best_residual_falls_too_slowly() {
+    let mut p = scalar(|z, f| f[0] = z[0].powi(3), |z, j| j[0] = 3.0 * z[0] * z[0]);
+    let settings = |progress_iterations, progress_factor| SolverSettings {
+        progress_iterations,
+        progress_factor,
+        restarts: Vec::new(),
+        record_log: true,
+        ..Default::default()
+    };
+    let strict = solver_for_dim(1, settings(3, 100.0))
+        .solve(&mut p, &[1.0])
+        .unwrap();
+    assert_eq!(strict.status, SolveStatus::Stalled);
+    assert_eq!(strict.iterations, 3);
+    // Every step was full: the short-step test of `stall_iterations` alone
+    // would never have stopped this attempt.
+    assert!(strict.log.iter().skip(1).all(|r| r.step_length == 1.0));
+    let z = strict.z[0];
+    assert!((z - (2.0f64 / 3.0).powi(3)).abs() < 1e-12, "z = {z}");
+
+    let lenient = solver_for_dim(1, settings(3, 20.0))
+        .solve(&mut p, &[1.0])
+        .unwrap();
+    assert!(lenient.is_solved(), "{:?}", lenient.status);
+    let default = solver_for_dim(1, SolverSettings::default())
+        .solve(&mut p, &[1.0])
+        .unwrap();
+    assert!(default.is_solved());
+    assert_eq!(default.iterations, lenient.iterations);
+
+    for bad in [1.0, f64::NAN, f64::INFINITY] {
+        assert!(matches!(
+            settings(3, bad).validate(),
+            Err(SolverError::InvalidSettings {
+                name: "progress_factor",
+                ..
+            })
+        ));
+    }
+}

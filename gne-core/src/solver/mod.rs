@@ -30,6 +30,7 @@
 pub mod bench_hook;
 mod error;
 mod fischer;
+mod interior;
 mod linear;
 mod newton;
 mod pivoting;
@@ -40,4 +41,4 @@ mod settings;
 pub use error::SolverError;
 pub use newton::Solver;
 pub use report::{Attempt, IterationRecord, SolveReport, SolveStatus, StepKind};
-pub use settings::{Reformulation, Restart, RestartPoint, SolverSettings};
+pub use settings::{Method, Reformulation, Restart, RestartPoint, SolverSettings};

@@ -5,9 +5,10 @@ use std::ops::ControlFlow;
 use std::time::Instant;
 
 use super::fischer::{self, Bounds, DegenerateScratch, NcpFunction};
+use super::interior::{InteriorCounts, InteriorRun, InteriorWork};
 use super::linear::{Factorization, NewtonMatrix};
 use super::{
-    Attempt, IterationRecord, Restart, RestartPoint, SolveReport, SolveStatus, SolverError,
+    Attempt, IterationRecord, Method, Restart, RestartPoint, SolveReport, SolveStatus, SolverError,
     SolverSettings, StepKind,
 };
 use crate::mcp::{JacobianPattern, Mcp, natural_residual, validate_bounds};
@@ -47,6 +48,8 @@ pub struct Solver {
     pattern: JacobianPattern,
     matrix: NewtonMatrix,
     work: Workspace,
+    /// The interior-point method's vectors, from its first use.
+    interior: Option<InteriorWork>,
 }
 
 /// Every vector an iteration needs, allocated once.
@@ -78,6 +81,9 @@ struct Workspace {
     restart_z: Vec<f64>,
     /// Row norms of the Jacobian (the stale-scaling test).
     norms: Vec<f64>,
+    /// The smallest natural residual of the attempt after each of its
+    /// iterations, from its start (the progress watchdog).
+    best_so_far: Vec<f64>,
 }
 
 impl Workspace {
@@ -104,6 +110,7 @@ impl Workspace {
             best_merit: f64::INFINITY,
             restart_z: vec![0.0; n],
             norms: vec![0.0; n],
+            best_so_far: Vec::new(),
         }
     }
 
@@ -205,6 +212,7 @@ impl Solver {
             pattern: pattern.clone(),
             matrix,
             work,
+            interior: None,
         })
     }
 
@@ -366,6 +374,7 @@ impl Solver {
                 Some(&next) if retry => {
                     restart = Some(next);
                     settings = next.apply(&base);
+                    settings.method = Method::SemismoothNewton;
                 }
                 _ => break outcome,
             }
@@ -415,6 +424,9 @@ impl Solver {
         log: &mut Vec<IterationRecord>,
         progress: &mut dyn FnMut(&IterationRecord) -> ControlFlow<()>,
     ) -> (SolveStatus, f64, f64) {
+        if settings.method == Method::InteriorPoint {
+            return self.interior_attempt(problem, z0, settings, start, counts, log, progress);
+        }
         let ncp = NcpFunction {
             lambda: settings.reformulation.lambda(),
         };
@@ -461,6 +473,8 @@ impl Solver {
         // when 0). Only `jacobian_reuse_ratio` makes it positive.
         let mut jacobian_age = 0usize;
         let mut stall = StallWatch::new(merit);
+        w.best_so_far.clear();
+        w.best_so_far.push(residual);
         let status = loop {
             // The natural residual decides, even if the merit overflowed or
             // the Jacobian (no longer needed) is not finite.
@@ -761,7 +775,9 @@ impl Solver {
             last_step_active_set = step_kind == StepKind::ActiveSet;
             residual = natural_residual(&w.bounds.lower, &w.bounds.upper, &w.z, &w.f);
             w.note_if_best(residual, merit);
-            let stalled = residual > settings.tolerance && stall.stalled(step, merit, settings);
+            let stalled = residual > settings.tolerance
+                && (stall.stalled(step, merit, settings)
+                    || no_progress(&mut w.best_so_far, residual, settings));
             let record = IterationRecord {
                 iteration: counts.iterations,
                 merit,
@@ -785,6 +801,100 @@ impl Solver {
         debug_assert_eq!(w.z.len(), n);
         w.note_if_best(residual, merit);
         (status, residual, merit)
+    }
+
+    /// One attempt of the interior-point method
+    /// ([`Method::InteriorPoint`]), with the same contract as `attempt`.
+    #[allow(clippy::too_many_arguments)]
+    fn interior_attempt<P: Mcp + ?Sized>(
+        &mut self,
+        problem: &mut P,
+        z0: &[f64],
+        settings: &SolverSettings,
+        start: Instant,
+        counts: &mut Counts,
+        log: &mut Vec<IterationRecord>,
+        progress: &mut dyn FnMut(&IterationRecord) -> ControlFlow<()>,
+    ) -> (SolveStatus, f64, f64) {
+        let n = self.pattern.dim();
+        let Solver {
+            matrix,
+            work,
+            interior,
+            ..
+        } = self;
+        let interior = interior.get_or_insert_with(|| InteriorWork::new(n));
+        let Workspace {
+            bounds,
+            z,
+            f,
+            jac,
+            best_z,
+            best_f,
+            best_residual,
+            best_merit,
+            best_so_far,
+            ..
+        } = work;
+        bounds.set(problem.lower(), problem.upper());
+        z.copy_from_slice(z0);
+        bounds.project(z);
+        best_so_far.clear();
+        let first_iteration = counts.iterations;
+        let mut ic = InteriorCounts::default();
+        let mut run = InteriorRun {
+            matrix,
+            lower: &bounds.lower,
+            upper: &bounds.upper,
+            z,
+            f,
+            jac,
+            settings,
+            started: start,
+        };
+        let mut watchdog = false;
+        let mut outcome = run.run(problem, interior, &mut ic, &mut |record, z, f| {
+            let record = IterationRecord {
+                iteration: first_iteration + record.iteration,
+                ..record.clone()
+            };
+            if record.residual < *best_residual {
+                best_z.copy_from_slice(z);
+                best_f.copy_from_slice(f);
+                *best_residual = record.residual;
+                *best_merit = record.merit;
+            }
+            let start = record.step == StepKind::Start;
+            let stalled = !start
+                && record.residual > settings.tolerance
+                && no_progress(best_so_far, record.residual, settings);
+            if start {
+                best_so_far.push(record.residual);
+            }
+            let flow = if start {
+                ControlFlow::Continue(())
+            } else {
+                progress(&record)
+            };
+            if settings.record_log {
+                log.push(record);
+            }
+            if stalled {
+                watchdog = true;
+                ControlFlow::Break(())
+            } else {
+                flow
+            }
+        });
+        if watchdog && outcome.0 == SolveStatus::Interrupted {
+            outcome.0 = SolveStatus::Stalled;
+        }
+        counts.iterations += ic.iterations;
+        counts.residuals += ic.residuals;
+        counts.jacobians += ic.jacobians;
+        counts.factorizations += ic.factorizations;
+        counts.pivoted += ic.pivoted;
+        outcome
     }
 
     fn check_problem<P: Mcp + ?Sized>(&self, problem: &P, z0: &[f64]) -> Result<(), SolverError> {
@@ -869,6 +979,24 @@ impl StallWatch {
         self.short_steps = 0;
         self.merit_at_start = merit;
         stalled
+    }
+}
+
+/// Records `residual` in the attempt's running minimum `best_so_far`;
+/// `true` if the progress watchdog
+/// ([`SolverSettings::progress_iterations`]) ends the attempt: the minimum
+/// has not fallen by `progress_factor` over the last `progress_iterations`
+/// iterations. A NaN residual is no progress.
+fn no_progress(best_so_far: &mut Vec<f64>, residual: f64, settings: &SolverSettings) -> bool {
+    let last = best_so_far.last().copied().unwrap_or(f64::INFINITY);
+    best_so_far.push(if residual < last { residual } else { last });
+    let window = settings.progress_iterations;
+    let len = best_so_far.len();
+    window > 0 && len > window && {
+        let then = best_so_far[len - 1 - window];
+        // Not `>=`: an infinite residual then and now is no progress either.
+        let now = best_so_far[len - 1] * settings.progress_factor;
+        now.partial_cmp(&then) != Some(std::cmp::Ordering::Less)
     }
 }
 

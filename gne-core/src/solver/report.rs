@@ -23,7 +23,10 @@ pub enum SolveStatus {
     /// [`stall_step`](super::SolverSettings::stall_step) and the merit fell by
     /// less than [`stall_decrease`](super::SolverSettings::stall_decrease) of
     /// its value. Ends an attempt that would otherwise run out the iteration
-    /// budget creeping along a flat merit.
+    /// budget creeping along a flat merit. Also the status of the progress
+    /// watchdog ([`progress_iterations`](super::SolverSettings::progress_iterations)):
+    /// the best natural residual did not fall by the required factor over
+    /// that many iterations.
     Stalled,
     /// `F` or its Jacobian returned NaN or an infinity at an iterate (or at
     /// every trial point of a line search).
@@ -68,6 +71,9 @@ pub enum StepKind {
     /// The natural-map (active-set) Newton step, taken in full
     /// (see [`SolverSettings::active_set_steps`](super::SolverSettings::active_set_steps)).
     ActiveSet,
+    /// A predictor-corrector step of the interior-point method
+    /// ([`Method::InteriorPoint`](super::Method::InteriorPoint)).
+    InteriorPoint,
 }
 
 /// One iteration of the solver, recorded when `record_log` is set.

@@ -32,6 +32,30 @@ impl Reformulation {
     }
 }
 
+/// The iteration a [`Solver`](super::Solver) runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// The semismooth Newton method on the Fischer-Burmeister
+    /// reformulation with a line search (the module documentation).
+    #[default]
+    SemismoothNewton,
+    /// A Mehrotra predictor-corrector interior-point method: iterates stay
+    /// strictly inside the bounds, each iteration factorizes a matrix with
+    /// the Newton matrix's pattern once and solves with it twice. It has
+    /// no merit function or line search, so it is meant for monotone,
+    /// LCP-like problems; there its iteration count barely grows with the
+    /// problem size (obstacle LCP: 12 / 14 / 17 / 20 iterations at
+    /// n = 1e2 .. 1e5, where the semismooth method needs 8 / 16 / 47 / 122;
+    /// `docs/solver.md`). If it fails, the [`restarts`](SolverSettings::restarts)
+    /// run the semismooth method, from its best point for the restarts
+    /// that start there. Settings of the line search, scaling, reuse,
+    /// active-set steps and stall test do not apply to it; `tolerance`,
+    /// `max_iterations`, `time_limit`, `min_step_length` (a shorter step
+    /// ends it as `Stalled`), the progress watchdog and `record_log` do.
+    InteriorPoint,
+}
+
 /// Settings of the semismooth Newton solver. Every field has a documented
 /// default ([`SolverSettings::default`]); change fields with struct update
 /// syntax:
@@ -43,6 +67,9 @@ impl Reformulation {
 /// ```
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct SolverSettings {
+    /// Which iteration runs the first attempt. Default
+    /// [`Method::SemismoothNewton`].
+    pub method: Method,
     /// Stop when the natural residual `|z - mid(l, u, z - F(z))|_inf` is at
     /// most this. Default `1e-8`.
     pub tolerance: f64,
@@ -189,6 +216,17 @@ pub struct SolverSettings {
     pub stall_step: f64,
     /// See `stall_iterations`. Default `0.1`.
     pub stall_decrease: f64,
+    /// Progress watchdog: end an attempt as
+    /// [`Stalled`](super::SolveStatus::Stalled) once the smallest natural
+    /// residual of the attempt has not fallen by `progress_factor` over the
+    /// last `progress_iterations` iterations, however long the steps (an
+    /// attempt wandering with full or half steps is not caught by the
+    /// short-step test of `stall_iterations`). Meant for callers with a
+    /// cheaper alternative to a long attempt (another start, a restart).
+    /// `0` disables it. Default `0`.
+    pub progress_iterations: usize,
+    /// See `progress_iterations`: the factor, `> 1`. Default `2`.
+    pub progress_factor: f64,
     /// What to try, in order, after an attempt ends `IterationLimit`,
     /// `Stalled`, `LineSearchFailed` or `NonFiniteEvaluation` (as PATH does):
     /// each restart is a new attempt with up to `max_iterations` steps, and
@@ -282,6 +320,7 @@ impl Restart {
 impl Default for SolverSettings {
     fn default() -> Self {
         Self {
+            method: Method::SemismoothNewton,
             tolerance: 1e-8,
             max_iterations: 100,
             time_limit: None,
@@ -310,6 +349,8 @@ impl Default for SolverSettings {
             stall_iterations: 10,
             stall_step: 1e-3,
             stall_decrease: 0.1,
+            progress_iterations: 0,
+            progress_factor: 2.0,
             restarts: Restart::DEFAULT.to_vec(),
             record_log: false,
         }
@@ -345,6 +386,13 @@ impl SolverSettings {
         }
         if !(self.stall_decrease > 0.0 && self.stall_decrease < 1.0) {
             return bad("stall_decrease", self.stall_decrease, "in (0, 1)");
+        }
+        if !(self.progress_factor > 1.0 && self.progress_factor.is_finite()) {
+            return bad(
+                "progress_factor",
+                self.progress_factor,
+                "a finite number > 1",
+            );
         }
         if !positive(self.tolerance) {
             return bad("tolerance", self.tolerance, "a finite number > 0");
