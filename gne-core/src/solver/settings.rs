@@ -45,8 +45,9 @@ pub enum Method {
     /// the Newton matrix's pattern once and solves with it twice. It has
     /// no merit function or line search, so it is meant for monotone,
     /// LCP-like problems; there its iteration count barely grows with the
-    /// problem size (obstacle LCP: 12 / 14 / 17 / 20 iterations at
-    /// n = 1e2 .. 1e5, where the semismooth method needs 8 / 16 / 47 / 122;
+    /// problem size (1-D obstacle LCP: 14 / 19 / 24 / 27 iterations at
+    /// n = 1e2 .. 1e5, where the semismooth method needs 43 / 27 / 32 / 144
+    /// without row scaling and fails from 1e4 on with it;
     /// `docs/solver.md`). If it fails, the [`restarts`](SolverSettings::restarts)
     /// run the semismooth method, from its best point for the restarts
     /// that start there. Settings of the line search, scaling, reuse,
