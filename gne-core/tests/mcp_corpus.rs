@@ -1510,23 +1510,19 @@ fn print_markdown_table() {
 }
 
 /// The interior-point method ([`Method::InteriorPoint`]) from every
-/// published start, alone (no restarts) and with the default restarts
-/// after it: alone it may fail (it has no globalisation) but never returns
-/// `Solved` at a point that is not a known solution; with the restarts it
-/// solves at least every pair the default solver is expected to solve.
+/// published start, without restarts: it never returns `Solved` at a point
+/// that is not a known solution, and it reaches a known solution from at
+/// least every pair the default solver is expected to solve (when written:
+/// from all 39 pairs, Billups' problem included).
 #[test]
 fn interior_point_method_from_every_published_start() {
-    let alone = SolverSettings {
+    let settings = SolverSettings {
         method: Method::InteriorPoint,
         restarts: Vec::new(),
         ..Default::default()
     };
-    let with_restarts = SolverSettings {
-        method: Method::InteriorPoint,
-        ..Default::default()
-    };
-    let mut solved_alone = 0;
-    for o in run_corpus(&alone) {
+    let outcomes = run_corpus(&settings);
+    for o in &outcomes {
         assert!(
             o.verdict != Verdict::SolvedWrong || KNOWN_WRONG_SOLVED.contains(&(o.problem, o.start)),
             "{} from {}: Solved at {:?}, which is not a known solution",
@@ -1534,18 +1530,11 @@ fn interior_point_method_from_every_published_start() {
             o.start,
             o.report.z
         );
-        if matches!(o.verdict, Verdict::SolvedKnown(_)) {
-            solved_alone += 1;
-            assert_eq!(o.report.attempts.len(), 1);
-        }
         println!(
-            "{} {} alone: {} in {} iterations",
+            "{} from {}: {} in {} iterations",
             o.problem, o.start, o.report.status, o.report.iterations
         );
     }
-    println!("interior point alone: {solved_alone} pairs solved");
-    assert!(solved_alone > 0);
-    let outcomes = run_corpus(&with_restarts);
     let missing: Vec<_> = EXPECTED_SOLVED
         .iter()
         .filter(|&&(name, start)| {
@@ -1556,5 +1545,8 @@ fn interior_point_method_from_every_published_start() {
             })
         })
         .collect();
-    println!("with restarts, not solved: {missing:?}");
+    assert!(
+        missing.is_empty(),
+        "not solved by the interior-point method: {missing:?}"
+    );
 }
