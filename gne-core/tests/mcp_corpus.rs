@@ -1249,6 +1249,10 @@ const EXPECTED_SOLVED: &[(&str, &str)] = &[
     ("mathiesen_num", "e"),
     ("nash5", "e"),
     ("nash5", "10e"),
+    // From 0 and 0.1 by the interior-point restart, after the semismooth
+    // attempts stall at the merit's local minimiser.
+    ("billups", "0"),
+    ("billups", "0.1"),
     ("billups", "3"),
     ("murty8", "0"),
     ("fathi8", "0"),

@@ -116,10 +116,22 @@ fn line_search_backs_out_of_a_region_where_f_is_nan() {
 fn stationary_point_of_the_merit_is_a_failed_line_search() {
     // F = z^2 + 1 has no zero; at z = 0 the merit's gradient vanishes.
     let mut p = scalar(|z, f| f[0] = z[0] * z[0] + 1.0, |z, j| j[0] = 2.0 * z[0]);
+    let alone = SolverSettings {
+        restarts: Vec::new(),
+        ..Default::default()
+    };
+    let report = solver_for_dim(1, alone).solve(&mut p, &[0.0]).unwrap();
+    assert_eq!(report.status, SolveStatus::LineSearchFailed);
+    // With the default restarts every attempt fails (there is no
+    // solution); the report's status is the last attempt's, and the first
+    // is still the failed line search.
     let report = solver_for_dim(1, SolverSettings::default())
         .solve(&mut p, &[0.0])
         .unwrap();
-    assert_eq!(report.status, SolveStatus::LineSearchFailed);
+    assert!(!report.is_solved());
+    assert_eq!(report.attempts.len(), 1 + Restart::DEFAULT.len());
+    assert_eq!(report.attempts[0].status, SolveStatus::LineSearchFailed);
+    assert_eq!(report.status, report.attempts.last().unwrap().status);
 }
 
 #[test]

@@ -193,8 +193,9 @@ impl InteriorRun<'_> {
             {
                 return (SolveStatus::TimeLimit, residual, merit);
             }
+            // No finite direction even with the largest regularisation.
             let Some(step) = self.direction(work, counts) else {
-                return (SolveStatus::NonFiniteEvaluation, residual, merit);
+                return (SolveStatus::Stalled, residual, merit);
             };
             if step < settings.min_step_length {
                 return (SolveStatus::Stalled, residual, merit);
@@ -271,7 +272,8 @@ impl InteriorRun<'_> {
 
     /// The predictor-corrector direction in `work.dz`, `work.dw`,
     /// `work.dv`; returns the step length (fraction to the boundary), or
-    /// `None` if the linear system gave no finite solution.
+    /// `None` if the linear system gave no finite solution, regularised or
+    /// not.
     fn direction(&mut self, work: &mut InteriorWork, counts: &mut InteriorCounts) -> Option<f64> {
         let n = self.z.len();
         let (lower, upper, z, f) = (self.lower, self.upper, &*self.z, &*self.f);
@@ -307,22 +309,39 @@ impl InteriorRun<'_> {
         } else {
             0.0
         };
-        self.matrix
-            .assemble(&work.diagonal, &work.row_weight, self.jac, 0.0);
-
-        // Predictor: products aimed at 0, which makes the right side -F.
-        for i in 0..n {
-            work.dz[i] = if kind(lower[i], upper[i]) == Kind::Fixed {
-                0.0
-            } else {
-                -f[i]
-            };
-        }
-        counts.factorizations += 1;
-        match self.matrix.factor_and_solve(&mut work.dz, false) {
-            Ok(Factorization::Pivoted) => counts.pivoted += 1,
-            Ok(Factorization::Refactored) => {}
-            Err(_) => return None,
+        // Predictor: products aimed at 0, which makes the right side -F. A
+        // singular matrix is regularised (`+ mu I`), as in the semismooth
+        // method; past `regularization_max` the attempt ends.
+        let settings = self.settings;
+        let mut regularization = 0.0;
+        loop {
+            self.matrix
+                .assemble(&work.diagonal, &work.row_weight, self.jac, regularization);
+            for i in 0..n {
+                work.dz[i] = if kind(lower[i], upper[i]) == Kind::Fixed {
+                    0.0
+                } else {
+                    -f[i]
+                };
+            }
+            counts.factorizations += 1;
+            match self.matrix.factor_and_solve(&mut work.dz, false) {
+                Ok(Factorization::Pivoted) => {
+                    counts.pivoted += 1;
+                    break;
+                }
+                Ok(Factorization::Refactored) => break,
+                Err(_) => {
+                    regularization = if regularization == 0.0 {
+                        settings.regularization_initial
+                    } else {
+                        regularization * settings.regularization_increase
+                    };
+                    if regularization > settings.regularization_max {
+                        return None;
+                    }
+                }
+            }
         }
         self.multiplier_steps(work, None);
         let affine = self.max_step(work).min(1.0);

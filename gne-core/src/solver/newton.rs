@@ -374,7 +374,6 @@ impl Solver {
                 Some(&next) if retry => {
                     restart = Some(next);
                     settings = next.apply(&base);
-                    settings.method = Method::SemismoothNewton;
                 }
                 _ => break outcome,
             }

@@ -49,8 +49,10 @@ pub enum Method {
     /// n = 1e2 .. 1e5, where the semismooth method needs 43 / 27 / 32 / 144
     /// without row scaling and fails from 1e4 on with it;
     /// `docs/solver.md`). If it fails, the [`restarts`](SolverSettings::restarts)
-    /// run the semismooth method, from its best point for the restarts
-    /// that start there. Settings of the line search, scaling, reuse,
+    /// follow, each with the method it names ([`Restart::InteriorPoint`]
+    /// the interior-point method, the others the semismooth one), from the
+    /// interior-point method's best point for the restarts that start
+    /// there. Settings of the line search, scaling, reuse,
     /// active-set steps and stall test do not apply to it; `tolerance`,
     /// `max_iterations`, `time_limit`, `min_step_length` (a shorter step
     /// ends it as `Stalled`), the progress watchdog and `record_log` do.
@@ -279,20 +281,33 @@ pub enum Restart {
     /// and the penalized function, without row scaling: the most
     /// conservative globalisation.
     Monotone,
+    /// From the original start with the interior-point method
+    /// ([`Method::InteriorPoint`]): no merit function, so none of its
+    /// local minimisers can hold it.
+    InteriorPoint,
 }
 
 impl Restart {
-    /// The default sequence: penalized, unscaled, origin. Chosen on the
-    /// racing study (100 races, 317 failed first attempts): restarts from
-    /// the origin solved 60, penalized 42, unscaled 32, but from the best
-    /// point 4 and monotone 1, each at up to `max_iterations` steps.
-    pub const DEFAULT: [Restart; 3] = [Restart::Penalized, Restart::Unscaled, Restart::Origin];
+    /// The default sequence: penalized, unscaled, origin, interior point.
+    /// The first three were chosen on the racing study (100 races, 317
+    /// failed first attempts): restarts from the origin solved 60,
+    /// penalized 42, unscaled 32, but from the best point 4 and monotone 1,
+    /// each at up to `max_iterations` steps. The interior-point restart,
+    /// last, cut the study's unsolved replans from 85 to 62 over seeds
+    /// 0 / 1 / 2 (100 / 300 / 300 races) at no measurable cost in wall
+    /// time; first in the list it cost 8-13% wall time.
+    pub const DEFAULT: [Restart; 4] = [
+        Restart::Penalized,
+        Restart::Unscaled,
+        Restart::Origin,
+        Restart::InteriorPoint,
+    ];
 
     /// Where the restart's attempt starts.
     pub fn start(self) -> RestartPoint {
         match self {
             Restart::BestPoint | Restart::Monotone => RestartPoint::Best,
-            Restart::Unscaled | Restart::Penalized => RestartPoint::Given,
+            Restart::Unscaled | Restart::Penalized | Restart::InteriorPoint => RestartPoint::Given,
             Restart::Origin => RestartPoint::Origin,
         }
     }
@@ -301,6 +316,7 @@ impl Restart {
     pub fn apply(self, base: &SolverSettings) -> SolverSettings {
         let penalized = Reformulation::PenalizedFischerBurmeister { lambda: 0.95 };
         let mut s = base.clone();
+        s.method = Method::SemismoothNewton;
         match self {
             Restart::BestPoint | Restart::Origin => {}
             Restart::Unscaled => s.row_scaling_floor = None,
@@ -313,6 +329,7 @@ impl Restart {
                 s.reformulation = penalized;
                 s.nonmonotone_memory = 1;
             }
+            Restart::InteriorPoint => s.method = Method::InteriorPoint,
         }
         s
     }
