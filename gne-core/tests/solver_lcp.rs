@@ -516,3 +516,66 @@ fn a_failed_interior_point_attempt_is_followed_by_semismooth_restarts() {
             .any(|r| matches!(r.step, StepKind::Newton | StepKind::Gradient))
     );
 }
+
+#[test]
+fn after_an_active_set_step_the_same_active_set_reuses_its_factors() {
+    // The membrane with a stiffening term, F = M z + q + c z^3: nonlinear,
+    // so one active-set step does not finish. Started at the linear
+    // membrane's solution (the right active set, the wrong values), the
+    // first active-set step factorizes; the Jacobian is kept (the merit
+    // fell by more than `jacobian_reuse_ratio`) and the active set is the
+    // same at the new point, so later active-set steps only solve with
+    // those factors. The result is the plain semismooth solve's.
+    let n = 60;
+    let Membrane { m, q, l, u, truth } = membrane(n);
+    let c = 200.0;
+    let m2 = m.clone();
+    let mut problem = ClosureMcp::new(
+        l.clone(),
+        u.clone(),
+        JacobianPattern::dense(n),
+        move |z: &[f64], f: &mut [f64]| {
+            for i in 0..n {
+                f[i] = q[i] + (0..n).map(|j| m[(i, j)] * z[j]).sum::<f64>() + c * z[i].powi(3);
+            }
+        },
+        move |z: &[f64], jac: &mut [f64]| {
+            jac.copy_from_slice(m2.as_slice());
+            for i in 0..n {
+                jac[i * n + i] += 3.0 * c * z[i] * z[i];
+            }
+        },
+    )
+    .unwrap();
+    let settings = SolverSettings {
+        active_set_steps: Some(0.5),
+        record_log: true,
+        ..Default::default()
+    };
+    let report = Solver::new(&JacobianPattern::dense(n), settings)
+        .unwrap()
+        .solve(&mut problem, &truth)
+        .unwrap();
+    assert!(report.is_solved(), "{:?}", report.status);
+    assert!(
+        report.log[1..]
+            .iter()
+            .all(|r| r.step == StepKind::ActiveSet),
+        "{:?}",
+        report.log
+    );
+    assert!(report.iterations >= 2, "{:?}", report.log);
+    assert!(
+        report.factorizations < report.iterations,
+        "{} factorizations in {} iterations",
+        report.factorizations,
+        report.iterations
+    );
+    let plain = Solver::new(&JacobianPattern::dense(n), SolverSettings::default())
+        .unwrap()
+        .solve(&mut problem, &truth)
+        .unwrap();
+    assert!(plain.is_solved());
+    assert!(distance(&report.z, &plain.z) < 1e-8);
+    check_complementarity(&report.z, &report.f, &l, &u, 1e-7);
+}

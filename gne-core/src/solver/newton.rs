@@ -84,6 +84,10 @@ struct Workspace {
     /// The smallest natural residual of the attempt after each of its
     /// iterations, from its start (the progress watchdog).
     best_so_far: Vec<f64>,
+    /// Active set (-1 lower, 1 upper, 0 off) of the factors of the last
+    /// active-set step, and the one predicted at the current point.
+    active_set: Vec<i8>,
+    predicted_set: Vec<i8>,
 }
 
 impl Workspace {
@@ -111,6 +115,8 @@ impl Workspace {
             restart_z: vec![0.0; n],
             norms: vec![0.0; n],
             best_so_far: Vec::new(),
+            active_set: vec![0; n],
+            predicted_set: vec![0; n],
         }
     }
 
@@ -530,11 +536,19 @@ impl Solver {
             let try_active_set = jacobian_age == 0
                 && (last_step_full_newton || counts.iterations == first_iteration)
                 && !active_rejected;
+            // After an active-set step whose Jacobian is kept, the same
+            // active set at the new point means the same matrix: its factors
+            // give the next step for one solve (a chord step on the natural
+            // map), where a Fischer-Burmeister step would factorize.
+            let chord_active_set = jacobian_age > 0 && last_step_active_set && !active_rejected;
             let active = match settings.active_set_steps {
-                Some(ratio) if try_active_set => {
-                    let trial =
+                Some(ratio) if try_active_set || chord_active_set => {
+                    let trial = if chord_active_set {
+                        active_set_chord_trial(problem, &mut self.matrix, ncp, settings, w, counts)
+                    } else {
                         active_set_trial(problem, &mut self.matrix, ncp, settings, w, counts)
-                            .filter(|&m| m <= ratio * merit);
+                    }
+                    .filter(|&m| m <= ratio * merit);
                     active_rejected = trial.is_none();
                     trial.map(|m| LineSearch::Accepted {
                         step: 1.0,
@@ -1044,21 +1058,14 @@ fn active_set_trial<P: Mcp + ?Sized>(
     w: &mut Workspace,
     counts: &mut Counts,
 ) -> Option<f64> {
-    let b = &w.bounds;
+    predict_active_set(&w.bounds, &w.z, &w.f, &mut w.active_set);
+    active_set_rhs(w);
     for i in 0..w.z.len() {
-        let (z, s) = (w.z[i], b.scale[i]);
-        let predicted = z - s * w.f[i];
-        let bound = if predicted <= b.lower[i] {
-            Some(b.lower[i])
-        } else if predicted >= b.upper[i] {
-            Some(b.upper[i])
-        } else {
-            None
-        };
         // Rows of H = diag(alpha) + diag(beta) J: e_i on a bound, s J_i off.
-        (w.alpha[i], w.beta[i], w.direction[i]) = match bound {
-            Some(bound) => (1.0, 0.0, bound - z),
-            None => (0.0, s, -s * w.f[i]),
+        (w.alpha[i], w.beta[i]) = if w.active_set[i] == 0 {
+            (0.0, w.bounds.scale[i])
+        } else {
+            (1.0, 0.0)
         };
     }
     matrix.assemble(&w.alpha, &w.beta, &w.jac, 0.0);
@@ -1070,6 +1077,68 @@ fn active_set_trial<P: Mcp + ?Sized>(
     if solved.is_err() || !all_finite(&w.direction) {
         return None;
     }
+    evaluate_trial(problem, ncp, w, counts)
+}
+
+/// The chord variant of [`active_set_trial`]: if the active set predicted
+/// at `w.z` is the one of the last active-set factors (whose Jacobian `w.jac`
+/// still is), the step solves with those factors, without factorizing.
+/// `None` if the set changed or the step is not finite.
+fn active_set_chord_trial<P: Mcp + ?Sized>(
+    problem: &mut P,
+    matrix: &mut NewtonMatrix,
+    ncp: NcpFunction,
+    settings: &SolverSettings,
+    w: &mut Workspace,
+    counts: &mut Counts,
+) -> Option<f64> {
+    predict_active_set(&w.bounds, &w.z, &w.f, &mut w.predicted_set);
+    if w.predicted_set != w.active_set {
+        return None;
+    }
+    active_set_rhs(w);
+    matrix
+        .solve_with_last_factors(&mut w.direction, settings.supernodal_lu)
+        .ok()?;
+    evaluate_trial(problem, ncp, w, counts)
+}
+
+/// The bound that `z - s F` predicts active per variable: -1 lower, 1
+/// upper, 0 none.
+fn predict_active_set(b: &Bounds, z: &[f64], f: &[f64], set: &mut [i8]) {
+    for i in 0..z.len() {
+        let predicted = z[i] - b.scale[i] * f[i];
+        set[i] = if predicted <= b.lower[i] {
+            -1
+        } else if predicted >= b.upper[i] {
+            1
+        } else {
+            0
+        };
+    }
+}
+
+/// The right side of an active-set step for `w.active_set` in
+/// `w.direction`: the distance to the bound on active rows, `-s F` off.
+fn active_set_rhs(w: &mut Workspace) {
+    let b = &w.bounds;
+    for i in 0..w.z.len() {
+        w.direction[i] = match w.active_set[i] {
+            -1 => b.lower[i] - w.z[i],
+            1 => b.upper[i] - w.z[i],
+            _ => -b.scale[i] * w.f[i],
+        };
+    }
+}
+
+/// Evaluates the trial point `w.z + w.direction` into `w.z_trial`,
+/// `w.f_trial`, `w.phi_trial`; its merit if finite.
+fn evaluate_trial<P: Mcp + ?Sized>(
+    problem: &mut P,
+    ncp: NcpFunction,
+    w: &mut Workspace,
+    counts: &mut Counts,
+) -> Option<f64> {
     for ((zt, &z), &d) in w.z_trial.iter_mut().zip(&w.z).zip(&w.direction) {
         *zt = z + d;
     }

@@ -197,8 +197,10 @@ pub struct SolverSettings {
     /// variables it predicts active exactly on their bounds and solves
     /// `J d = -F` in the other rows; take it if it cuts the merit to at most
     /// this fraction, otherwise take the Fischer-Burmeister step as usual
-    /// (the trial costs one factorization and one residual). `None` (the default) never
-    /// tries it; [`GameSolverSettings::full_start_active_set_steps`]
+    /// (the trial costs one factorization and one residual). After an
+    /// accepted step whose Jacobian is kept, a trial whose predicted active
+    /// set is unchanged solves with the last factors instead of
+    /// factorizing. `None` (the default) never tries it; [`GameSolverSettings::full_start_active_set_steps`]
     /// turns it on for a game's warm starts.
     ///
     /// From a point that knows the active set it converges in one or two
@@ -206,7 +208,8 @@ pub struct SolverSettings {
     /// it is rarely accepted, and on the racing study from primal starts it
     /// led more solves to fail (docs/performance.md). It does not make the
     /// iteration counts of obstacle problems mesh-independent: the active
-    /// set there still moves by one node per step.
+    /// set there still moves by one node per step ([`Method::InteriorPoint`]
+    /// does).
     ///
     /// [`GameSolverSettings::full_start_active_set_steps`]: crate::game::GameSolverSettings::full_start_active_set_steps
     pub active_set_steps: Option<f64>,
