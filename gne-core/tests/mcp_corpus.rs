@@ -1429,6 +1429,21 @@ fn run_corpus(settings: &SolverSettings) -> Vec<Outcome> {
     outcomes
 }
 
+/// The pairs of [`EXPECTED_SOLVED`] that `outcomes` did not solve at a
+/// known solution.
+fn expected_but_not_solved(outcomes: &[Outcome]) -> Vec<&'static (&'static str, &'static str)> {
+    EXPECTED_SOLVED
+        .iter()
+        .filter(|&&(name, start)| {
+            !outcomes.iter().any(|o| {
+                o.problem == name
+                    && o.start == start
+                    && matches!(o.verdict, Verdict::SolvedKnown(_))
+            })
+        })
+        .collect()
+}
+
 #[test]
 fn corpus_is_large_enough_and_expected_pairs_exist() {
     let problems = corpus();
@@ -1465,16 +1480,7 @@ fn default_solver_from_every_published_start() {
             println!("no longer a wrong Solved: {pair:?}; remove it from KNOWN_WRONG_SOLVED");
         }
     }
-    let regressions: Vec<_> = EXPECTED_SOLVED
-        .iter()
-        .filter(|&&(name, start)| {
-            !outcomes.iter().any(|o| {
-                o.problem == name
-                    && o.start == start
-                    && matches!(o.verdict, Verdict::SolvedKnown(_))
-            })
-        })
-        .collect();
+    let regressions = expected_but_not_solved(&outcomes);
     assert!(regressions.is_empty(), "no longer solved: {regressions:?}");
 }
 
@@ -1539,16 +1545,7 @@ fn interior_point_method_from_every_published_start() {
             o.problem, o.start, o.report.status, o.report.iterations
         );
     }
-    let missing: Vec<_> = EXPECTED_SOLVED
-        .iter()
-        .filter(|&&(name, start)| {
-            !outcomes.iter().any(|o| {
-                o.problem == name
-                    && o.start == start
-                    && matches!(o.verdict, Verdict::SolvedKnown(_))
-            })
-        })
-        .collect();
+    let missing = expected_but_not_solved(&outcomes);
     assert!(
         missing.is_empty(),
         "not solved by the interior-point method: {missing:?}"

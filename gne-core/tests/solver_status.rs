@@ -582,6 +582,19 @@ fn progress_watchdog_ends_an_attempt_whose_best_residual_falls_too_slowly() {
     assert!(default.is_solved());
     assert_eq!(default.iterations, lenient.iterations);
 
+    for bad in [0.0, 1.5, f64::NAN] {
+        let s = SolverSettings {
+            active_set_after_decrease: bad,
+            ..Default::default()
+        };
+        assert!(matches!(
+            s.validate(),
+            Err(SolverError::InvalidSettings {
+                name: "active_set_after_decrease",
+                ..
+            })
+        ));
+    }
     for bad in [1.0, f64::NAN, f64::INFINITY] {
         assert!(matches!(
             settings(3, bad).validate(),

@@ -187,19 +187,8 @@ fn shifted_start_moves_every_stage_one_earlier() {
     solver.settings_mut().full_start_active_set_steps = None;
     let plain = solver.solve(&weights, Start::Full(&z)).unwrap();
     assert!(plain.is_solved());
-    assert!(
-        plain
-            .report
-            .log
-            .iter()
-            .all(|r| r.step != StepKind::ActiveSet)
-    );
-    let gap = warm
-        .x
-        .iter()
-        .zip(&plain.x)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
+    assert!(!takes_active_set_steps(&plain));
+    let gap = max_gap(&warm.x, &plain.x);
     assert!(gap < 1e-7, "the two warm solves differ by {gap}");
 }
 
@@ -266,4 +255,52 @@ fn cold_l_track_solves_across_a_join_converge() {
         assert!(s.is_solved(), "alpha {alpha}: {:?}", s.report.status);
         assert!(s.report.residual <= 1e-8);
     }
+}
+
+#[test]
+fn a_cold_solve_tries_active_set_steps_only_after_the_merit_fell_a_hundredfold() {
+    let mut solver = GameSolver::new(game(Track::straight(), 10));
+    solver.settings_mut().solver.record_log = true;
+    let structure = solver.structure().unwrap().clone();
+    let weights = SharedWeights::normalized(&structure);
+    let x0 = zero_input_rollout(
+        &solver.game().model(),
+        &structure.blocks,
+        structure.num_vars(),
+    );
+    let gated = solver.solve(&weights, Start::Primal(&x0)).unwrap();
+    assert!(gated.is_solved());
+    let log = &gated.report.log;
+    let start_merit = log[0].merit;
+    let first_active = log
+        .iter()
+        .position(|r| r.step == StepKind::ActiveSet)
+        .expect("the cold solve takes active-set steps once close");
+    // The step that reached record k was chosen at record k - 1.
+    assert!(
+        log[first_active - 1].merit <= 1e-2 * start_merit,
+        "{:?}",
+        log
+    );
+    // Off, the same start reaches the same equilibrium.
+    solver.settings_mut().primal_start_active_set_after = None;
+    let plain = solver.solve(&weights, Start::Primal(&x0)).unwrap();
+    assert!(plain.is_solved());
+    assert!(!takes_active_set_steps(&plain));
+    let gap = max_gap(&gated.x, &plain.x);
+    assert!(gap < 1e-7, "the two cold solves differ by {gap}");
+    assert!(gated.report.factorizations < plain.report.factorizations);
+}
+
+/// The largest entrywise difference of two vectors.
+fn max_gap(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Whether a logged solve took an active-set step.
+fn takes_active_set_steps(s: &gne_core::game::GameSolution) -> bool {
+    s.report.log.iter().any(|r| r.step == StepKind::ActiveSet)
 }

@@ -48,9 +48,24 @@ pub struct GameSolverSettings {
     /// warm straight solve goes from 6 to 3 iterations (about half the
     /// time), and `gne study --races 100` takes 0.7-0.85x the median solve
     /// time, with 8 failed solves of 8 000 instead of 9. From primal and
-    /// cold starts the step is off by default: there it raised the study's
-    /// failures to 19-23 (docs/performance.md).
+    /// cold starts, tried from the start it raised the study's failures to
+    /// 19-23 (docs/performance.md); there it waits
+    /// ([`primal_start_active_set_after`](Self::primal_start_active_set_after)).
     pub full_start_active_set_steps: Option<f64>,
+    /// Active-set steps for solves from [`Start::Primal`] and
+    /// [`Start::Cold`], in place of `solver.active_set_steps`, with the
+    /// same ratio as `full_start_active_set_steps` (off when that is
+    /// `None`): tried once the merit
+    /// has fallen to this fraction of the start's
+    /// ([`SolverSettings::active_set_after_decrease`]). `None` leaves
+    /// `solver` as it is for these starts. Default `Some(1e-2)`.
+    ///
+    /// From a start far from the solution the first active-set guesses
+    /// are wrong; once the merit has fallen a hundredfold they are
+    /// usually right: the racing game's cold straight solve at N = 10 then
+    /// takes 8 iterations and 5 factorizations instead of 10 and 10
+    /// (docs/performance.md).
+    pub primal_start_active_set_after: Option<f64>,
 }
 
 impl Default for GameSolverSettings {
@@ -58,6 +73,7 @@ impl Default for GameSolverSettings {
         Self {
             solver: SolverSettings::default(),
             full_start_active_set_steps: Some(0.5),
+            primal_start_active_set_after: Some(1e-2),
         }
     }
 }
@@ -283,8 +299,15 @@ impl<G: Game> GameSolver<G> {
         cache.asm.set_weights(weights)?;
         let solver_settings = cache.solver.settings_mut();
         solver_settings.clone_from(&settings.solver);
-        if let (Start::Full(_), Some(ratio)) = (start, settings.full_start_active_set_steps) {
-            solver_settings.active_set_steps = Some(ratio);
+        match (start, settings.full_start_active_set_steps) {
+            (Start::Full(_), Some(ratio)) => solver_settings.active_set_steps = Some(ratio),
+            (Start::Primal(_) | Start::Cold, Some(ratio)) => {
+                if let Some(after) = settings.primal_start_active_set_after {
+                    solver_settings.active_set_steps = Some(ratio);
+                    solver_settings.active_set_after_decrease = after;
+                }
+            }
+            _ => {}
         }
         // Move the assembly into a system borrowing the game, and back.
         let asm = std::mem::replace(&mut cache.asm, KktAssembly::placeholder());

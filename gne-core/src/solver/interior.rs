@@ -22,7 +22,7 @@ use std::ops::ControlFlow;
 use std::time::Instant;
 
 use super::fischer::{self, NcpFunction};
-use super::linear::{Factorization, NewtonMatrix};
+use super::linear::{Factorization, NewtonMatrix, PivotSlot};
 use super::{IterationRecord, SolveStatus, SolverSettings, StepKind};
 use crate::mcp::{Mcp, natural_residual};
 
@@ -313,6 +313,7 @@ impl InteriorRun<'_> {
         // singular matrix is regularised (`+ mu I`), as in the semismooth
         // method; past `regularization_max` the attempt ends.
         let settings = self.settings;
+        self.matrix.use_pivot_slot(PivotSlot::Newton);
         let mut regularization = 0.0;
         loop {
             self.matrix

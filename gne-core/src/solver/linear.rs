@@ -54,6 +54,52 @@ struct Supernodal {
     memory: MemBuffer,
 }
 
+/// Which kind of matrix a factorization is for; each kind keeps its own
+/// pivot sequence ([`NewtonMatrix::use_pivot_slot`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum PivotSlot {
+    /// Fischer-Burmeister Newton matrices (and the interior-point method's).
+    Newton = 0,
+    /// Active-set matrices: rows of the identity on the predicted bounds.
+    ActiveSet = 1,
+}
+
+/// One pivot sequence: the entries it covers and its refactorization.
+struct PivotSequence {
+    /// Entries that have been nonzero since the pattern was built: the
+    /// pivoting LU sees only these, so that the factors carry no fill from
+    /// entries that are exactly zero (two thirds of the racing game's
+    /// entries at a typical iterate: inactive constraints' rows and the
+    /// Hessian terms of zero multipliers). A refactorization is valid only
+    /// while every nonzero entry is active.
+    active: Vec<bool>,
+    /// The active entries in CSC form, for the pivoting LU, and their
+    /// positions in `values`.
+    active_ptr: Vec<usize>,
+    active_row: Vec<usize>,
+    active_val: Vec<f64>,
+    active_entry: Vec<usize>,
+    /// The entries outside the active set.
+    inactive: Vec<usize>,
+    pivoting: PivotingLu,
+    refactor: StaticLu,
+}
+
+impl PivotSequence {
+    fn new(n: usize, nnz: usize) -> Self {
+        Self {
+            active: vec![false; nnz],
+            active_ptr: Vec::with_capacity(n + 1),
+            active_row: Vec::with_capacity(nnz),
+            active_val: Vec::with_capacity(nnz),
+            active_entry: Vec::with_capacity(nnz),
+            inactive: Vec::with_capacity(nnz),
+            pivoting: PivotingLu::with_dim(n, 4 * nnz),
+            refactor: StaticLu::with_dim(n),
+        }
+    }
+}
+
 /// The pattern of `H` (that of `J` plus the diagonal), its values and its LU.
 ///
 /// The fill-reducing column order (COLAMD) is computed once, here. Each
@@ -76,23 +122,12 @@ pub(crate) struct NewtonMatrix {
     /// Fill-reducing column order (COLAMD): column `order[j]` is eliminated
     /// at step `j`.
     order: Vec<usize>,
-    /// Entries that have been nonzero since the pattern was built: the
-    /// pivoting LU sees only these, so that the factors carry no fill from
-    /// entries that are exactly zero (two thirds of the racing game's
-    /// entries at a typical iterate: inactive constraints' rows and the
-    /// Hessian terms of zero multipliers). A refactorization is valid only
-    /// while every nonzero entry is active.
-    active: Vec<bool>,
-    /// The active entries in CSC form, for the pivoting LU, and their
-    /// positions in `values`.
-    active_ptr: Vec<usize>,
-    active_row: Vec<usize>,
-    active_val: Vec<f64>,
-    active_entry: Vec<usize>,
-    /// The entries outside the active set.
-    inactive: Vec<usize>,
-    pivoting: PivotingLu,
-    refactor: StaticLu,
+    /// Pivot sequences with their factors: one per kind of matrix the
+    /// solver alternates between ([`PivotSlot`]), so that a step of one kind
+    /// does not make the other kind's next factorization pivot again.
+    sequences: [PivotSequence; 2],
+    /// The sequence that the next factorization and solve use.
+    slot: usize,
     /// Set once the factors turn out dense (see [`SUPERNODAL_RATIO`]).
     supernodal: Option<Supernodal>,
     /// Relative pivot tolerance of a refactorization: small, because the
@@ -108,8 +143,14 @@ impl std::fmt::Debug for NewtonMatrix {
         f.debug_struct("NewtonMatrix")
             .field("n", &self.n)
             .field("nnz", &self.values.len())
-            .field("factor_nnz", &self.refactor.factor_nnz())
-            .field("multiply_adds", &self.refactor.multiply_adds())
+            .field(
+                "factor_nnz",
+                &self.sequences[self.slot].refactor.factor_nnz(),
+            )
+            .field(
+                "multiply_adds",
+                &self.sequences[self.slot].refactor.multiply_adds(),
+            )
             .finish_non_exhaustive()
     }
 }
@@ -167,14 +208,8 @@ impl NewtonMatrix {
             jac_rows: jr.to_vec(),
             row_norms: vec![0.0; n],
             order,
-            active: vec![false; nnz],
-            active_ptr: Vec::with_capacity(n + 1),
-            active_row: Vec::with_capacity(nnz),
-            active_val: Vec::with_capacity(nnz),
-            active_entry: Vec::with_capacity(nnz),
-            inactive: Vec::with_capacity(nnz),
-            pivoting: PivotingLu::with_dim(n, 4 * nnz),
-            refactor: StaticLu::with_dim(n),
+            sequences: [PivotSequence::new(n, nnz), PivotSequence::new(n, nnz)],
+            slot: PivotSlot::Newton as usize,
             supernodal: None,
             pivot_tolerance: 1e-6,
             rhs_copy: vec![0.0; n],
@@ -187,11 +222,16 @@ impl NewtonMatrix {
         self.values.len()
     }
 
+    /// Selects the pivot sequence of the next factorizations and solves.
+    pub(crate) fn use_pivot_slot(&mut self, slot: PivotSlot) {
+        self.slot = slot as usize;
+    }
+
     /// Nonzeros of `L` and `U` of the current pivot sequence (0 before the
     /// first factorization).
     pub(crate) fn factor_nnz(&self) -> usize {
-        if self.refactor.is_loaded() {
-            self.refactor.factor_nnz()
+        if self.sequences[self.slot].refactor.is_loaded() {
+            self.sequences[self.slot].refactor.factor_nnz()
         } else {
             0
         }
@@ -199,8 +239,8 @@ impl NewtonMatrix {
 
     /// Multiply-adds of one refactorization with the current pivot sequence.
     pub(crate) fn multiply_adds(&self) -> usize {
-        if self.refactor.is_loaded() {
-            self.refactor.multiply_adds()
+        if self.sequences[self.slot].refactor.is_loaded() {
+            self.sequences[self.slot].refactor.multiply_adds()
         } else {
             0
         }
@@ -238,14 +278,16 @@ impl NewtonMatrix {
             return supernodal.factor_and_solve(self.structure.as_ref(), &self.values, rhs);
         }
         self.rhs_copy.copy_from_slice(rhs);
-        if self.refactor.is_loaded()
+        if self.sequences[self.slot].refactor.is_loaded()
             && self.nonzeros_are_active()
-            && self
+            && self.sequences[self.slot]
                 .refactor
                 .refactor(&self.values, self.pivot_tolerance)
                 .is_ok()
         {
-            self.refactor.solve(rhs, &mut self.scratch);
+            self.sequences[self.slot]
+                .refactor
+                .solve(rhs, &mut self.scratch);
             if self.backward_error(rhs) <= REFACTOR_BACKWARD_ERROR {
                 return Ok(Factorization::Refactored);
             }
@@ -254,8 +296,8 @@ impl NewtonMatrix {
         self.pivot()?;
         if allow_supernodal
             && self.n >= SUPERNODAL_MIN_DIM
-            && self.refactor.multiply_adds() as f64
-                > SUPERNODAL_RATIO * self.refactor.factor_nnz() as f64
+            && self.sequences[self.slot].refactor.multiply_adds() as f64
+                > SUPERNODAL_RATIO * self.sequences[self.slot].refactor.factor_nnz() as f64
         {
             if self.supernodal.is_none() {
                 self.supernodal = Supernodal::new(self.structure.as_ref());
@@ -264,7 +306,9 @@ impl NewtonMatrix {
                 return supernodal.factor_and_solve(self.structure.as_ref(), &self.values, rhs);
             }
         }
-        self.refactor.solve(rhs, &mut self.scratch);
+        self.sequences[self.slot]
+            .refactor
+            .solve(rhs, &mut self.scratch);
         if rhs.iter().all(|x| x.is_finite()) {
             Ok(Factorization::Pivoted)
         } else {
@@ -285,10 +329,14 @@ impl NewtonMatrix {
         if self.n == 0 {
             return Ok(());
         }
-        if !self.refactor.is_loaded() || (allow_supernodal && self.supernodal.is_some()) {
+        if !self.sequences[self.slot].refactor.is_loaded()
+            || (allow_supernodal && self.supernodal.is_some())
+        {
             return Err(LinearFailure::Singular);
         }
-        self.refactor.solve(rhs, &mut self.scratch);
+        self.sequences[self.slot]
+            .refactor
+            .solve(rhs, &mut self.scratch);
         if rhs.iter().all(|x| x.is_finite()) {
             Ok(())
         } else {
@@ -301,42 +349,53 @@ impl NewtonMatrix {
     fn pivot(&mut self) -> Result<(), LinearFailure> {
         let (cp, ri) = (self.structure.col_ptr(), self.structure.row_idx());
         // NaN counts as nonzero, so that the pivoting LU sees it and fails.
-        for (a, &v) in self.active.iter_mut().zip(&self.values) {
+        for (a, &v) in self.sequences[self.slot]
+            .active
+            .iter_mut()
+            .zip(&self.values)
+        {
             *a |= v != 0.0;
         }
-        self.active_ptr.clear();
-        self.active_row.clear();
-        self.active_val.clear();
-        self.active_entry.clear();
-        self.inactive.clear();
-        self.active_ptr.push(0);
+        self.sequences[self.slot].active_ptr.clear();
+        self.sequences[self.slot].active_row.clear();
+        self.sequences[self.slot].active_val.clear();
+        self.sequences[self.slot].active_entry.clear();
+        self.sequences[self.slot].inactive.clear();
+        self.sequences[self.slot].active_ptr.push(0);
         for j in 0..self.n {
             for (k, &row) in ri.iter().enumerate().take(cp[j + 1]).skip(cp[j]) {
-                if self.active[k] {
-                    self.active_row.push(row);
-                    self.active_val.push(self.values[k]);
-                    self.active_entry.push(k);
+                if self.sequences[self.slot].active[k] {
+                    self.sequences[self.slot].active_row.push(row);
+                    self.sequences[self.slot].active_val.push(self.values[k]);
+                    self.sequences[self.slot].active_entry.push(k);
                 } else {
-                    self.inactive.push(k);
+                    self.sequences[self.slot].inactive.push(k);
                 }
             }
-            self.active_ptr.push(self.active_row.len());
+            self.sequences[self.slot]
+                .active_ptr
+                .push(self.sequences[self.slot].active_row.len());
         }
-        self.pivoting
+        self.sequences[self.slot]
+            .pivoting
             .factor(
-                &self.active_ptr,
-                &self.active_row,
-                &self.active_val,
+                &self.sequences[self.slot].active_ptr,
+                &self.sequences[self.slot].active_row,
+                &self.sequences[self.slot].active_val,
                 &self.order,
                 PIVOT_PREFERENCE,
             )
             .map_err(|_| LinearFailure::Singular)?;
-        let p = &self.pivoting;
+        let p = &self.sequences[self.slot].pivoting;
         // The pivoting LU's own numbers: no second factorization.
-        self.refactor.load_structure(
+        self.sequences[self.slot].refactor.load_structure(
             &p.row_step,
             &self.order,
-            (&self.active_ptr, &self.active_entry, &self.active_row),
+            (
+                &self.sequences[self.slot].active_ptr,
+                &self.sequences[self.slot].active_entry,
+                &self.sequences[self.slot].active_row,
+            ),
             (&p.l_ptr, &p.l_row),
             (&p.u_ptr, &p.u_row),
             Some(FactorValues {
@@ -353,7 +412,10 @@ impl NewtonMatrix {
     /// outside the patterns of `L` and `U` leaves the refactorization's
     /// scratch untouched).
     fn nonzeros_are_active(&self) -> bool {
-        self.inactive.iter().all(|&k| self.values[k] == 0.0)
+        self.sequences[self.slot]
+            .inactive
+            .iter()
+            .all(|&k| self.values[k] == 0.0)
     }
 
     /// `|H x - b|_inf / (|H|_inf |x|_inf + |b|_inf)` with `b` in `rhs_copy`.
@@ -361,10 +423,13 @@ impl NewtonMatrix {
         let r = &mut self.scratch;
         r.copy_from_slice(&self.rhs_copy);
         // The other entries are zero (checked before refactorizing).
-        let (cp, ri) = (&self.active_ptr, &self.active_row);
+        let (cp, ri) = (
+            &self.sequences[self.slot].active_ptr,
+            &self.sequences[self.slot].active_row,
+        );
         for (j, &xj) in x.iter().enumerate() {
             for k in cp[j]..cp[j + 1] {
-                r[ri[k]] -= self.values[self.active_entry[k]] * xj;
+                r[ri[k]] -= self.values[self.sequences[self.slot].active_entry[k]] * xj;
             }
         }
         // `f64::max` drops a NaN operand; these maxima must keep it.

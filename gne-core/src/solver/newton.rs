@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use super::fischer::{self, Bounds, DegenerateScratch, NcpFunction};
 use super::interior::{InteriorCounts, InteriorRun, InteriorWork};
-use super::linear::{Factorization, NewtonMatrix};
+use super::linear::{Factorization, NewtonMatrix, PivotSlot};
 use super::{
     Attempt, IterationRecord, Method, Restart, RestartPoint, SolveReport, SolveStatus, SolverError,
     SolverSettings, StepKind,
@@ -478,6 +478,9 @@ impl Solver {
         // when 0). Only `jacobian_reuse_ratio` makes it positive.
         let mut jacobian_age = 0usize;
         let mut stall = StallWatch::new(merit);
+        // In the scaling of the attempt's start (a rescaling changes the
+        // merit's scale, not the progress made).
+        let mut start_merit = merit;
         w.best_so_far.clear();
         w.best_so_far.push(residual);
         let status = loop {
@@ -518,6 +521,9 @@ impl Solver {
                 w.merit_history.clear();
                 // The run of short steps goes on: a rescaling is no progress.
                 stall.rescale(unscaled, merit);
+                if unscaled > 0.0 && unscaled.is_finite() && merit.is_finite() {
+                    start_merit *= merit / unscaled;
+                }
                 counts.rescalings += 1;
             }
             push_merit(&mut w.merit_history, merit, settings.nonmonotone_memory);
@@ -535,7 +541,8 @@ impl Solver {
             // the cold racing solves astray.
             let try_active_set = jacobian_age == 0
                 && (last_step_full_newton || counts.iterations == first_iteration)
-                && !active_rejected;
+                && !active_rejected
+                && merit <= settings.active_set_after_decrease * start_merit;
             // After an active-set step whose Jacobian is kept, the same
             // active set at the new point means the same matrix: its factors
             // give the next step for one solve (a chord step on the natural
@@ -565,6 +572,7 @@ impl Solver {
             if let Some(accepted) = active {
                 outcome = accepted;
             } else {
+                self.matrix.use_pivot_slot(PivotSlot::Newton);
                 // The Fischer-Burmeister step: its weights (also read by a
                 // later chord step) and the merit's gradient.
                 if !chord {
@@ -1060,6 +1068,7 @@ fn active_set_trial<P: Mcp + ?Sized>(
 ) -> Option<f64> {
     predict_active_set(&w.bounds, &w.z, &w.f, &mut w.active_set);
     active_set_rhs(w);
+    matrix.use_pivot_slot(PivotSlot::ActiveSet);
     for i in 0..w.z.len() {
         // Rows of H = diag(alpha) + diag(beta) J: e_i on a bound, s J_i off.
         (w.alpha[i], w.beta[i]) = if w.active_set[i] == 0 {
@@ -1097,6 +1106,7 @@ fn active_set_chord_trial<P: Mcp + ?Sized>(
         return None;
     }
     active_set_rhs(w);
+    matrix.use_pivot_slot(PivotSlot::ActiveSet);
     matrix
         .solve_with_last_factors(&mut w.direction, settings.supernodal_lu)
         .ok()?;

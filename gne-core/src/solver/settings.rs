@@ -213,6 +213,12 @@ pub struct SolverSettings {
     ///
     /// [`GameSolverSettings::full_start_active_set_steps`]: crate::game::GameSolverSettings::full_start_active_set_steps
     pub active_set_steps: Option<f64>,
+    /// With [`active_set_steps`](Self::active_set_steps) on: the first trial
+    /// of an attempt waits until its merit has fallen to this fraction of
+    /// the attempt's starting merit (`1` tries at the start). Far from the
+    /// solution the active-set guess is usually wrong, and one rejected
+    /// trial ends the trials of the attempt. In `(0, 1]`; default `1`.
+    pub active_set_after_decrease: f64,
     /// Stall detection: this many consecutive iterations with steps shorter
     /// than `stall_step` and a merit decrease below `stall_decrease` (as a
     /// fraction) end the solve as [`Stalled`](super::SolveStatus::Stalled).
@@ -367,6 +373,7 @@ impl Default for SolverSettings {
             max_jacobian_reuse: 4,
             chord_steps: false,
             active_set_steps: None,
+            active_set_after_decrease: 1.0,
             stall_iterations: 10,
             stall_step: 1e-3,
             stall_decrease: 0.1,
@@ -407,6 +414,13 @@ impl SolverSettings {
         }
         if !(self.stall_decrease > 0.0 && self.stall_decrease < 1.0) {
             return bad("stall_decrease", self.stall_decrease, "in (0, 1)");
+        }
+        if !(self.active_set_after_decrease > 0.0 && self.active_set_after_decrease <= 1.0) {
+            return bad(
+                "active_set_after_decrease",
+                self.active_set_after_decrease,
+                "in (0, 1]",
+            );
         }
         if !(self.progress_factor > 1.0 && self.progress_factor.is_finite()) {
             return bad(
