@@ -1,6 +1,7 @@
 //! The semismooth Newton iteration with line search, regularisation and the
 //! gradient fallback.
 
+use std::collections::VecDeque;
 use std::ops::ControlFlow;
 use std::time::Instant;
 
@@ -81,9 +82,9 @@ struct Workspace {
     restart_z: Vec<f64>,
     /// Row norms of the Jacobian (the stale-scaling test).
     norms: Vec<f64>,
-    /// The smallest natural residual of the attempt after each of its
-    /// iterations, from its start (the progress watchdog).
-    best_so_far: Vec<f64>,
+    /// The smallest natural residual of the attempt after each of its last
+    /// `progress_iterations + 1` iterations (the progress watchdog).
+    best_so_far: VecDeque<f64>,
     /// Active set (-1 lower, 1 upper, 0 off) of the factors of the last
     /// active-set step, and the one predicted at the current point.
     active_set: Vec<i8>,
@@ -114,7 +115,7 @@ impl Workspace {
             best_merit: f64::INFINITY,
             restart_z: vec![0.0; n],
             norms: vec![0.0; n],
-            best_so_far: Vec::new(),
+            best_so_far: VecDeque::new(),
             active_set: vec![0; n],
             predicted_set: vec![0; n],
         }
@@ -482,7 +483,8 @@ impl Solver {
         // merit's scale, not the progress made).
         let mut start_merit = merit;
         w.best_so_far.clear();
-        w.best_so_far.push(residual);
+        w.best_so_far.reserve(settings.progress_iterations + 1);
+        w.best_so_far.push_back(residual);
         let status = loop {
             // The natural residual decides, even if the merit overflowed or
             // the Jacobian (no longer needed) is not finite.
@@ -861,6 +863,7 @@ impl Solver {
         z.copy_from_slice(z0);
         bounds.project(z);
         best_so_far.clear();
+        best_so_far.reserve(settings.progress_iterations + 1);
         let first_iteration = counts.iterations;
         let mut ic = InteriorCounts::default();
         let mut run = InteriorRun {
@@ -890,7 +893,7 @@ impl Solver {
                 && record.residual > settings.tolerance
                 && no_progress(best_so_far, record.residual, settings);
             if start {
-                best_so_far.push(record.residual);
+                best_so_far.push_back(record.residual);
             }
             let flow = if start {
                 ControlFlow::Continue(())
@@ -1008,16 +1011,20 @@ impl StallWatch {
 /// ([`SolverSettings::progress_iterations`]) ends the attempt: the minimum
 /// has not fallen by `progress_factor` over the last `progress_iterations`
 /// iterations. A NaN residual is no progress.
-fn no_progress(best_so_far: &mut Vec<f64>, residual: f64, settings: &SolverSettings) -> bool {
-    let last = best_so_far.last().copied().unwrap_or(f64::INFINITY);
-    best_so_far.push(if residual < last { residual } else { last });
+fn no_progress(best_so_far: &mut VecDeque<f64>, residual: f64, settings: &SolverSettings) -> bool {
     let window = settings.progress_iterations;
-    let len = best_so_far.len();
-    window > 0 && len > window && {
-        let then = best_so_far[len - 1 - window];
+    if window == 0 {
+        return false;
+    }
+    let last = best_so_far.back().copied().unwrap_or(f64::INFINITY);
+    if best_so_far.len() > window {
+        best_so_far.pop_front();
+    }
+    best_so_far.push_back(if residual < last { residual } else { last });
+    best_so_far.len() > window && {
         // Not `>=`: an infinite residual then and now is no progress either.
-        let now = best_so_far[len - 1] * settings.progress_factor;
-        now.partial_cmp(&then) != Some(std::cmp::Ordering::Less)
+        let now = best_so_far[window] * settings.progress_factor;
+        now.partial_cmp(&best_so_far[0]) != Some(std::cmp::Ordering::Less)
     }
 }
 
