@@ -55,10 +55,9 @@ pub struct GameSolverSettings {
     /// Active-set steps for solves from [`Start::Primal`] and
     /// [`Start::Cold`], in place of `solver.active_set_steps`, with the
     /// same ratio as `full_start_active_set_steps` (off when that is
-    /// `None`): tried once the merit
-    /// has fallen to this fraction of the start's
-    /// ([`SolverSettings::active_set_after_decrease`]). `None` leaves
-    /// `solver` as it is for these starts. Default `Some(1e-2)`.
+    /// `None`): tried once the merit has fallen to this fraction of the
+    /// start's ([`SolverSettings::active_set_after_decrease`]). `None`
+    /// leaves `solver` as it is for these starts. Default `Some(1e-2)`.
     ///
     /// From a start far from the solution the first active-set guesses
     /// are wrong; once the merit has fallen a hundredfold they are

@@ -19,9 +19,10 @@ pub struct SweepSettings {
     /// Certify every converged point with these settings; `None` skips
     /// certificates. Default `Some(CertificateSettings::default())`.
     pub certificate: Option<CertificateSettings>,
-    /// Keep the solver's active-set steps from full starts
-    /// ([`GameSolverSettings::full_start_active_set_steps`](super::GameSolverSettings::full_start_active_set_steps))
-    /// in the continuation passes. Default `false`: a continuation should
+    /// Keep the game solver's active-set steps
+    /// ([`GameSolverSettings::full_start_active_set_steps`](super::GameSolverSettings::full_start_active_set_steps),
+    /// which also carries those from primal and cold starts) in the
+    /// continuation passes. Default `false`: a continuation should
     /// stay on its branch, and an active-set step can jump to another
     /// equilibrium (on the racing curve sweep, one point of the car 1
     /// inside branch came out on the car 2 inside branch with it). The MCP

@@ -39,6 +39,16 @@ impl BoundKind {
             (true, true) => BoundKind::Both,
         }
     }
+
+    /// A finite lower bound below the upper one.
+    pub(crate) fn has_lower(self) -> bool {
+        matches!(self, BoundKind::Lower | BoundKind::Both)
+    }
+
+    /// A finite upper bound above the lower one.
+    pub(crate) fn has_upper(self) -> bool {
+        matches!(self, BoundKind::Upper | BoundKind::Both)
+    }
 }
 
 /// The (penalized) Fischer-Burmeister function in the positive convention:

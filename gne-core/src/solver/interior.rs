@@ -21,7 +21,7 @@
 use std::ops::ControlFlow;
 use std::time::Instant;
 
-use super::fischer::{self, NcpFunction};
+use super::fischer::{self, BoundKind, NcpFunction};
 use super::linear::{Factorization, NewtonMatrix, PivotSlot};
 use super::{IterationRecord, SolveStatus, SolverSettings, StepKind};
 use crate::mcp::{Mcp, natural_residual};
@@ -80,26 +80,6 @@ impl InteriorWork {
     }
 }
 
-/// What kind of bounds a variable has, for the interior-point method.
-#[derive(Clone, Copy, PartialEq)]
-enum Kind {
-    Free,
-    Lower,
-    Upper,
-    Both,
-    Fixed,
-}
-
-fn kind(l: f64, u: f64) -> Kind {
-    match (l.is_finite(), u.is_finite()) {
-        _ if l == u => Kind::Fixed,
-        (true, true) => Kind::Both,
-        (true, false) => Kind::Lower,
-        (false, true) => Kind::Upper,
-        (false, false) => Kind::Free,
-    }
-}
-
 /// Called with every iterate: its record, `z` and `F` there.
 pub(crate) type EachIterate<'a> =
     dyn FnMut(&IterationRecord, &[f64], &[f64]) -> ControlFlow<()> + 'a;
@@ -143,20 +123,19 @@ impl InteriorRun<'_> {
         let settings = self.settings;
         let n = self.z.len();
         let first_iteration = counts.iterations;
-        self.start_point();
         work.bounds.set(self.lower, self.upper);
+        self.start_point(&work.bounds.kinds);
         problem.residual_and_jacobian(self.z, self.f, self.jac);
         counts.residuals += 1;
         counts.jacobians += 1;
         for i in 0..n {
-            let (l, u) = (self.lower[i], self.upper[i]);
-            let k = kind(l, u);
-            work.w[i] = if matches!(k, Kind::Lower | Kind::Both) {
+            let k = work.bounds.kinds[i];
+            work.w[i] = if k.has_lower() {
                 self.f[i].max(0.0) + INTERIOR_START_OFFSET
             } else {
                 0.0
             };
-            work.v[i] = if matches!(k, Kind::Upper | Kind::Both) {
+            work.v[i] = if k.has_upper() {
                 (-self.f[i]).max(0.0) + INTERIOR_START_OFFSET
             } else {
                 0.0
@@ -241,16 +220,16 @@ impl InteriorRun<'_> {
     }
 
     /// Moves the start strictly inside the bounds.
-    fn start_point(&mut self) {
-        for i in 0..self.z.len() {
+    fn start_point(&mut self, kinds: &[BoundKind]) {
+        for (i, &k) in kinds.iter().enumerate() {
             let (l, u) = (self.lower[i], self.upper[i]);
             let z = &mut self.z[i];
-            match kind(l, u) {
-                Kind::Free => {}
-                Kind::Fixed => *z = l,
-                Kind::Lower => *z = z.max(l + INTERIOR_START_OFFSET),
-                Kind::Upper => *z = z.min(u - INTERIOR_START_OFFSET),
-                Kind::Both => {
+            match k {
+                BoundKind::Free => {}
+                BoundKind::Fixed => *z = l,
+                BoundKind::Lower => *z = z.max(l + INTERIOR_START_OFFSET),
+                BoundKind::Upper => *z = z.min(u - INTERIOR_START_OFFSET),
+                BoundKind::Both => {
                     let offset = INTERIOR_START_OFFSET.min(0.25 * (u - l));
                     *z = z.clamp(l + offset, u - offset);
                 }
@@ -282,11 +261,8 @@ impl InteriorRun<'_> {
         let mut products = 0.0;
         let mut bounded = 0usize;
         for i in 0..n {
-            let k = kind(lower[i], upper[i]);
-            let (has_l, has_u) = (
-                matches!(k, Kind::Lower | Kind::Both),
-                matches!(k, Kind::Upper | Kind::Both),
-            );
+            let k = work.bounds.kinds[i];
+            let (has_l, has_u) = (k.has_lower(), k.has_upper());
             let mut d = 0.0;
             if has_l {
                 d += work.w[i] / slack_l(i);
@@ -298,7 +274,7 @@ impl InteriorRun<'_> {
                 products += slack_u(i) * work.v[i];
                 bounded += 1;
             }
-            (work.diagonal[i], work.row_weight[i]) = if k == Kind::Fixed {
+            (work.diagonal[i], work.row_weight[i]) = if k == BoundKind::Fixed {
                 (1.0, 0.0)
             } else {
                 (d, 1.0)
@@ -318,12 +294,8 @@ impl InteriorRun<'_> {
         loop {
             self.matrix
                 .assemble(&work.diagonal, &work.row_weight, self.jac, regularization);
-            for i in 0..n {
-                work.dz[i] = if kind(lower[i], upper[i]) == Kind::Fixed {
-                    0.0
-                } else {
-                    -f[i]
-                };
+            for ((d, &k), &fi) in work.dz.iter_mut().zip(&work.bounds.kinds).zip(f) {
+                *d = if k == BoundKind::Fixed { 0.0 } else { -fi };
             }
             counts.factorizations += 1;
             match self.matrix.factor_and_solve(&mut work.dz, false) {
@@ -348,12 +320,12 @@ impl InteriorRun<'_> {
         let affine = self.max_step(work).min(1.0);
         let mut affine_products = 0.0;
         for i in 0..n {
-            let k = kind(lower[i], upper[i]);
-            if matches!(k, Kind::Lower | Kind::Both) {
+            let k = work.bounds.kinds[i];
+            if k.has_lower() {
                 affine_products +=
                     (slack_l(i) + affine * work.dz[i]) * (work.w[i] + affine * work.dw[i]);
             }
-            if matches!(k, Kind::Upper | Kind::Both) {
+            if k.has_upper() {
                 affine_products +=
                     (slack_u(i) - affine * work.dz[i]) * (work.v[i] + affine * work.dv[i]);
             }
@@ -372,18 +344,18 @@ impl InteriorRun<'_> {
         std::mem::swap(&mut work.dz, &mut work.dz_affine);
         std::mem::swap(&mut work.dw, &mut work.dw_affine);
         std::mem::swap(&mut work.dv, &mut work.dv_affine);
-        for i in 0..n {
-            let k = kind(lower[i], upper[i]);
-            if k == Kind::Fixed {
+        for (i, &fi) in f.iter().enumerate() {
+            let k = work.bounds.kinds[i];
+            if k == BoundKind::Fixed {
                 work.dz[i] = 0.0;
                 continue;
             }
-            let mut r = -(f[i] - work.w[i] + work.v[i]);
-            if matches!(k, Kind::Lower | Kind::Both) {
+            let mut r = -(fi - work.w[i] + work.v[i]);
+            if k.has_lower() {
                 let goal = target - work.dz_affine[i] * work.dw_affine[i];
                 r += (goal - slack_l(i) * work.w[i]) / slack_l(i);
             }
-            if matches!(k, Kind::Upper | Kind::Both) {
+            if k.has_upper() {
                 let goal = target + work.dz_affine[i] * work.dv_affine[i];
                 r -= (goal - slack_u(i) * work.v[i]) / slack_u(i);
             }
@@ -401,15 +373,15 @@ impl InteriorRun<'_> {
     /// `None`) or at `target` minus the predictor's second-order terms.
     fn multiplier_steps(&self, work: &mut InteriorWork, target: Option<f64>) {
         for i in 0..self.z.len() {
-            let k = kind(self.lower[i], self.upper[i]);
-            work.dw[i] = if matches!(k, Kind::Lower | Kind::Both) {
+            let k = work.bounds.kinds[i];
+            work.dw[i] = if k.has_lower() {
                 let s = self.z[i] - self.lower[i];
                 let goal = target.map_or(0.0, |t| t - work.dz_affine[i] * work.dw_affine[i]);
                 (goal - s * work.w[i] - work.w[i] * work.dz[i]) / s
             } else {
                 0.0
             };
-            work.dv[i] = if matches!(k, Kind::Upper | Kind::Both) {
+            work.dv[i] = if k.has_upper() {
                 let t = self.upper[i] - self.z[i];
                 let goal = target.map_or(0.0, |g| g + work.dz_affine[i] * work.dv_affine[i]);
                 (goal - t * work.v[i] + work.v[i] * work.dz[i]) / t
@@ -429,12 +401,12 @@ impl InteriorRun<'_> {
             }
         };
         for i in 0..self.z.len() {
-            let k = kind(self.lower[i], self.upper[i]);
-            if matches!(k, Kind::Lower | Kind::Both) {
+            let k = work.bounds.kinds[i];
+            if k.has_lower() {
                 limit(self.z[i] - self.lower[i], work.dz[i]);
                 limit(work.w[i], work.dw[i]);
             }
-            if matches!(k, Kind::Upper | Kind::Both) {
+            if k.has_upper() {
                 limit(self.upper[i] - self.z[i], -work.dz[i]);
                 limit(work.v[i], work.dv[i]);
             }
