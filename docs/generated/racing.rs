@@ -114,193 +114,13 @@ pub struct RacingProfile {
 )]
 const _: () = {
     /// Where each simple bound comes from: (statement, parameters it reads).
-    const __GNE_BOUND_SOURCES: [(&str, &str); 5usize] = [
+    static __GNE_BOUND_SOURCES: [(&str, &str); 5usize] = [
         ("car[i].declaration `x[0] = init[i]`", "init"),
         ("car[i].subject_to `-2.1 <= u[k][0] <= 2.1`", ""),
         ("car[i].subject_to `-0.436 <= u[k][1] <= 0.436`", ""),
         ("car[i].subject_to `0.0 <= x[k][0] <= v_max[i]`", "v_max"),
         ("car[i].subject_to `-0.55 <= x[k][3] <= 0.55`", ""),
     ];
-    /// The next block of `dim` components per stage over `first..end`,
-    /// starting at `*offset`: `(offset, first, end)`.
-    fn __gne_block(
-        offset: &mut usize,
-        first: usize,
-        end: usize,
-        dim: usize,
-    ) -> ::core::result::Result<(usize, usize, usize), ::gne_core::game::GameError> {
-        let start = *offset;
-        *offset = (end - first)
-            .checked_mul(dim)
-            .and_then(|len| start.checked_add(len))
-            .ok_or_else(|| ::gne_core::game::GameError::Structure(
-                ::std::string::String::from("the number of variables overflows usize"),
-            ))?;
-        ::core::result::Result::Ok((start, first, end))
-    }
-    /// Index in `x` of the first component of `stage` of a block
-    /// `(offset, first stage, end stage)`.
-    fn __gne_stage_base(
-        block: (usize, usize, usize),
-        stage: isize,
-        dim: usize,
-        what: &dyn Fn() -> ::std::string::String,
-    ) -> ::core::result::Result<usize, ::gne_core::game::GameError> {
-        let (offset, first, end) = block;
-        if stage < first as isize || stage >= end as isize {
-            return ::core::result::Result::Err(
-                ::gne_core::game::GameError::Structure(
-                    ::std::format!(
-                        "{}: stage {} is outside the stages {}..{} of the variable; \
-                     check the loop ranges against the variable's stages",
-                        what(), stage, first, end
-                    ),
-                ),
-            );
-        }
-        ::core::result::Result::Ok(offset + (stage as usize - first) * dim)
-    }
-    /// Box bounds being collected, with the statement that set each one.
-    struct __GneBounds {
-        lower: ::std::vec::Vec<f64>,
-        upper: ::std::vec::Vec<f64>,
-        lower_from: ::std::vec::Vec<usize>,
-        upper_from: ::std::vec::Vec<usize>,
-    }
-    impl __GneBounds {
-        fn new(n: usize) -> Self {
-            __GneBounds {
-                lower: ::std::vec![f64::NEG_INFINITY; n],
-                upper: ::std::vec![f64::INFINITY; n],
-                lower_from: ::std::vec![usize::MAX; n],
-                upper_from: ::std::vec![usize::MAX; n],
-            }
-        }
-        fn error(
-            source: usize,
-            other: usize,
-            reason: ::std::string::String,
-        ) -> ::gne_core::game::GameError {
-            let params = [source, other]
-                .iter()
-                .filter_map(|s| __GNE_BOUND_SOURCES.get(*s))
-                .map(|s| s.1)
-                .find(|p| !p.is_empty());
-            match params {
-                ::core::option::Option::Some(name) => {
-                    ::gne_core::game::GameError::InvalidParameter {
-                        name: name.to_string(),
-                        reason,
-                    }
-                }
-                ::core::option::Option::None => {
-                    ::gne_core::game::GameError::Structure(reason)
-                }
-            }
-        }
-        /// Intersects the bounds of `index` with `[lower, upper]`.
-        fn apply(
-            &mut self,
-            index: usize,
-            lower: ::core::option::Option<f64>,
-            upper: ::core::option::Option<f64>,
-            source: usize,
-            what: &dyn Fn() -> ::std::string::String,
-        ) -> ::core::result::Result<(), ::gne_core::game::GameError> {
-            if let ::core::option::Option::Some(lo) = lower {
-                if lo.is_nan() || lo == f64::INFINITY {
-                    return ::core::result::Result::Err(
-                        Self::error(
-                            source,
-                            usize::MAX,
-                            ::std::format!(
-                                "{}: the lower bound is {}; give a finite number (or -inf for none)",
-                                what(), lo
-                            ),
-                        ),
-                    );
-                }
-                if lo > self.lower[index] {
-                    self.lower[index] = lo;
-                    self.lower_from[index] = source;
-                }
-            }
-            if let ::core::option::Option::Some(hi) = upper {
-                if hi.is_nan() || hi == f64::NEG_INFINITY {
-                    return ::core::result::Result::Err(
-                        Self::error(
-                            source,
-                            usize::MAX,
-                            ::std::format!(
-                                "{}: the upper bound is {}; give a finite number (or inf for none)",
-                                what(), hi
-                            ),
-                        ),
-                    );
-                }
-                if hi < self.upper[index] {
-                    self.upper[index] = hi;
-                    self.upper_from[index] = source;
-                }
-            }
-            if self.lower[index] > self.upper[index] {
-                let other = if self.lower_from[index] == source {
-                    self.upper_from[index]
-                } else {
-                    self.lower_from[index]
-                };
-                let other_text = __GNE_BOUND_SOURCES.get(other).map_or("", |s| s.0);
-                let note = if other != source && !other_text.is_empty() {
-                    ::std::format!(" (the other bound comes from {})", other_text)
-                } else {
-                    ::std::string::String::new()
-                };
-                return ::core::result::Result::Err(
-                    Self::error(
-                        source,
-                        other,
-                        ::std::format!(
-                            "{}: the lower bound {} is above the upper bound {}{}",
-                            what(), self.lower[index], self.upper[index], note
-                        ),
-                    ),
-                );
-            }
-            ::core::result::Result::Ok(())
-        }
-    }
-    fn __gne_read_vector<const N: usize>(x: &[f64], at: usize) -> [f64; N] {
-        ::core::array::from_fn(|j| x[at + j])
-    }
-    fn __gne_read_staged<const N: usize>(
-        x: &[f64],
-        block: (usize, usize, usize),
-    ) -> ::std::vec::Vec<[f64; N]> {
-        (0..block.2 - block.1)
-            .map(|n| __gne_read_vector::<N>(x, block.0 + n * N))
-            .collect()
-    }
-    fn __gne_write_staged<const N: usize>(
-        out: &mut [f64],
-        block: (usize, usize, usize),
-        values: &[[f64; N]],
-        what: &str,
-    ) -> ::core::result::Result<(), ::gne_core::game::GameError> {
-        if values.len() != block.2 - block.1 {
-            return ::core::result::Result::Err(
-                ::gne_core::game::GameError::Structure(
-                    ::std::format!(
-                        "{} has {} stages, the game expects {} (stages {}..{})", what,
-                        values.len(), block.2 - block.1, block.1, block.2
-                    ),
-                ),
-            );
-        }
-        for (n, v) in values.iter().enumerate() {
-            out[block.0 + n * N..block.0 + (n + 1) * N].copy_from_slice(v);
-        }
-        ::core::result::Result::Ok(())
-    }
     /// Offsets of every variable block for the current parameters.
     struct __GneLayout {
         num_vars: usize,
@@ -372,7 +192,12 @@ const _: () = {
                     ),
                 });
             }
-            g0_v0[i] = __gne_block(&mut __gne_off, __gne_s0, __gne_s1, 6usize)?;
+            g0_v0[i] = ::gne_core::__private::block(
+                &mut __gne_off,
+                __gne_s0,
+                __gne_s1,
+                6usize,
+            )?;
             let __gne_s0: usize = 0;
             let __gne_s1: usize = __gne_game.horizon;
             if __gne_s1 <= __gne_s0 {
@@ -384,7 +209,12 @@ const _: () = {
                     ),
                 });
             }
-            g0_v1[i] = __gne_block(&mut __gne_off, __gne_s0, __gne_s1, 2usize)?;
+            g0_v1[i] = ::gne_core::__private::block(
+                &mut __gne_off,
+                __gne_s0,
+                __gne_s1,
+                2usize,
+            )?;
             g0_players[i] = (__gne_first, __gne_off);
         }
         ::core::result::Result::Ok(__GneLayout {
@@ -521,6 +351,160 @@ const _: () = {
             ]
         }
     }
+    /// Evaluates every simple bound statement into `__gne_bounds`.
+    fn __gne_write_bounds(
+        __gne_game: &Racing,
+        __gne_layout: &__GneLayout,
+        __gne_bounds: &mut ::gne_core::__private::Bounds<'_>,
+    ) -> ::core::result::Result<(), ::gne_core::game::GameError> {
+        {
+            for i in 0..2usize {
+                let __gne_what = || {
+                    ::std::format!(
+                        "{}{}", ::std::format!("car[{}].x[0] = init[i]", i), " (`x[0]`)"
+                    )
+                };
+                let __gne_at: usize = ::gne_core::__private::stage_base(
+                    __gne_layout.g0_v0[i],
+                    0,
+                    6usize,
+                    &__gne_what,
+                )?;
+                let __gne_value: [f64; 6usize] = __gne_game.init[i];
+                for __gne_j in 0..6usize {
+                    __gne_bounds
+                        .apply(
+                            __gne_at + __gne_j,
+                            ::core::option::Option::Some(__gne_value[__gne_j]),
+                            ::core::option::Option::Some(__gne_value[__gne_j]),
+                            0usize,
+                            &__gne_what,
+                        )?;
+                }
+            }
+        }
+        {
+            for i in 0..2usize {
+                let __gne_lo: usize = 0;
+                let __gne_hi: usize = __gne_game.horizon;
+                for k in __gne_lo..__gne_hi {
+                    let __gne_what = || {
+                        ::std::format!(
+                            "{}{}", ::std::format!("car[{}].subject_to[1][k={}]", i, k),
+                            " (`u[k]`)"
+                        )
+                    };
+                    let __gne_at: usize = ::gne_core::__private::stage_base(
+                        __gne_layout.g0_v1[i],
+                        (k as isize),
+                        2usize,
+                        &__gne_what,
+                    )?;
+                    let __gne_lower: f64 = -2.1;
+                    let __gne_upper: f64 = 2.1;
+                    __gne_bounds
+                        .apply(
+                            __gne_at + 0usize,
+                            ::core::option::Option::Some(__gne_lower),
+                            ::core::option::Option::Some(__gne_upper),
+                            1usize,
+                            &__gne_what,
+                        )?;
+                }
+            }
+        }
+        {
+            for i in 0..2usize {
+                let __gne_lo: usize = 0;
+                let __gne_hi: usize = __gne_game.horizon;
+                for k in __gne_lo..__gne_hi {
+                    let __gne_what = || {
+                        ::std::format!(
+                            "{}{}", ::std::format!("car[{}].subject_to[2][k={}]", i, k),
+                            " (`u[k]`)"
+                        )
+                    };
+                    let __gne_at: usize = ::gne_core::__private::stage_base(
+                        __gne_layout.g0_v1[i],
+                        (k as isize),
+                        2usize,
+                        &__gne_what,
+                    )?;
+                    let __gne_lower: f64 = -0.436;
+                    let __gne_upper: f64 = 0.436;
+                    __gne_bounds
+                        .apply(
+                            __gne_at + 1usize,
+                            ::core::option::Option::Some(__gne_lower),
+                            ::core::option::Option::Some(__gne_upper),
+                            2usize,
+                            &__gne_what,
+                        )?;
+                }
+            }
+        }
+        {
+            for i in 0..2usize {
+                let __gne_lo: usize = 1;
+                let __gne_hi: usize = __gne_game.horizon;
+                for k in __gne_lo..=__gne_hi {
+                    let __gne_what = || {
+                        ::std::format!(
+                            "{}{}", ::std::format!("car[{}].subject_to[3][k={}]", i, k),
+                            " (`x[k]`)"
+                        )
+                    };
+                    let __gne_at: usize = ::gne_core::__private::stage_base(
+                        __gne_layout.g0_v0[i],
+                        (k as isize),
+                        6usize,
+                        &__gne_what,
+                    )?;
+                    let __gne_lower: f64 = 0.0;
+                    let __gne_upper: f64 = __gne_game.v_max[i];
+                    __gne_bounds
+                        .apply(
+                            __gne_at + 0usize,
+                            ::core::option::Option::Some(__gne_lower),
+                            ::core::option::Option::Some(__gne_upper),
+                            3usize,
+                            &__gne_what,
+                        )?;
+                }
+            }
+        }
+        {
+            for i in 0..2usize {
+                let __gne_lo: usize = 1;
+                let __gne_hi: usize = __gne_game.horizon;
+                for k in __gne_lo..=__gne_hi {
+                    let __gne_what = || {
+                        ::std::format!(
+                            "{}{}", ::std::format!("car[{}].subject_to[4][k={}]", i, k),
+                            " (`x[k]`)"
+                        )
+                    };
+                    let __gne_at: usize = ::gne_core::__private::stage_base(
+                        __gne_layout.g0_v0[i],
+                        (k as isize),
+                        6usize,
+                        &__gne_what,
+                    )?;
+                    let __gne_lower: f64 = -0.55;
+                    let __gne_upper: f64 = 0.55;
+                    __gne_bounds
+                        .apply(
+                            __gne_at + 3usize,
+                            ::core::option::Option::Some(__gne_lower),
+                            ::core::option::Option::Some(__gne_upper),
+                            4usize,
+                            &__gne_what,
+                        )?;
+                }
+            }
+        }
+        ::core::result::Result::Ok(())
+    }
     impl ::gne_core::game::Game for Racing {
         type Key = RacingKey;
         fn structure(
@@ -531,167 +515,30 @@ const _: () = {
         > {
             let __gne_game = self;
             let __gne_layout = __gne_layout(self)?;
-            let mut __gne_bounds = __GneBounds::new(__gne_layout.num_vars);
-            {
-                for i in 0..2usize {
-                    let __gne_what = || {
-                        ::std::format!(
-                            "{}{}", ::std::format!("car[{}].x[0] = init[i]", i),
-                            " (`x[0]`)"
-                        )
-                    };
-                    let __gne_at: usize = __gne_stage_base(
-                        __gne_layout.g0_v0[i],
-                        0,
-                        6usize,
-                        &__gne_what,
-                    )?;
-                    let __gne_value: [f64; 6usize] = __gne_game.init[i];
-                    for __gne_j in 0..6usize {
-                        __gne_bounds
-                            .apply(
-                                __gne_at + __gne_j,
-                                ::core::option::Option::Some(__gne_value[__gne_j]),
-                                ::core::option::Option::Some(__gne_value[__gne_j]),
-                                0usize,
-                                &__gne_what,
-                            )?;
-                    }
-                }
-            }
-            {
-                for i in 0..2usize {
-                    let __gne_lo: usize = 0;
-                    let __gne_hi: usize = __gne_game.horizon;
-                    for k in __gne_lo..__gne_hi {
-                        let __gne_what = || {
-                            ::std::format!(
-                                "{}{}", ::std::format!("car[{}].subject_to[1][k={}]", i, k),
-                                " (`u[k]`)"
-                            )
-                        };
-                        let __gne_at: usize = __gne_stage_base(
-                            __gne_layout.g0_v1[i],
-                            (k as isize),
-                            2usize,
-                            &__gne_what,
-                        )?;
-                        let __gne_lower: f64 = -2.1;
-                        let __gne_upper: f64 = 2.1;
-                        __gne_bounds
-                            .apply(
-                                __gne_at + 0usize,
-                                ::core::option::Option::Some(__gne_lower),
-                                ::core::option::Option::Some(__gne_upper),
-                                1usize,
-                                &__gne_what,
-                            )?;
-                    }
-                }
-            }
-            {
-                for i in 0..2usize {
-                    let __gne_lo: usize = 0;
-                    let __gne_hi: usize = __gne_game.horizon;
-                    for k in __gne_lo..__gne_hi {
-                        let __gne_what = || {
-                            ::std::format!(
-                                "{}{}", ::std::format!("car[{}].subject_to[2][k={}]", i, k),
-                                " (`u[k]`)"
-                            )
-                        };
-                        let __gne_at: usize = __gne_stage_base(
-                            __gne_layout.g0_v1[i],
-                            (k as isize),
-                            2usize,
-                            &__gne_what,
-                        )?;
-                        let __gne_lower: f64 = -0.436;
-                        let __gne_upper: f64 = 0.436;
-                        __gne_bounds
-                            .apply(
-                                __gne_at + 1usize,
-                                ::core::option::Option::Some(__gne_lower),
-                                ::core::option::Option::Some(__gne_upper),
-                                2usize,
-                                &__gne_what,
-                            )?;
-                    }
-                }
-            }
-            {
-                for i in 0..2usize {
-                    let __gne_lo: usize = 1;
-                    let __gne_hi: usize = __gne_game.horizon;
-                    for k in __gne_lo..=__gne_hi {
-                        let __gne_what = || {
-                            ::std::format!(
-                                "{}{}", ::std::format!("car[{}].subject_to[3][k={}]", i, k),
-                                " (`x[k]`)"
-                            )
-                        };
-                        let __gne_at: usize = __gne_stage_base(
-                            __gne_layout.g0_v0[i],
-                            (k as isize),
-                            6usize,
-                            &__gne_what,
-                        )?;
-                        let __gne_lower: f64 = 0.0;
-                        let __gne_upper: f64 = __gne_game.v_max[i];
-                        __gne_bounds
-                            .apply(
-                                __gne_at + 0usize,
-                                ::core::option::Option::Some(__gne_lower),
-                                ::core::option::Option::Some(__gne_upper),
-                                3usize,
-                                &__gne_what,
-                            )?;
-                    }
-                }
-            }
-            {
-                for i in 0..2usize {
-                    let __gne_lo: usize = 1;
-                    let __gne_hi: usize = __gne_game.horizon;
-                    for k in __gne_lo..=__gne_hi {
-                        let __gne_what = || {
-                            ::std::format!(
-                                "{}{}", ::std::format!("car[{}].subject_to[4][k={}]", i, k),
-                                " (`x[k]`)"
-                            )
-                        };
-                        let __gne_at: usize = __gne_stage_base(
-                            __gne_layout.g0_v0[i],
-                            (k as isize),
-                            6usize,
-                            &__gne_what,
-                        )?;
-                        let __gne_lower: f64 = -0.55;
-                        let __gne_upper: f64 = 0.55;
-                        __gne_bounds
-                            .apply(
-                                __gne_at + 3usize,
-                                ::core::option::Option::Some(__gne_lower),
-                                ::core::option::Option::Some(__gne_upper),
-                                4usize,
-                                &__gne_what,
-                            )?;
-                    }
-                }
-            }
+            let mut lower = ::std::vec![0.0; __gne_layout.num_vars];
+            let mut upper = ::std::vec![0.0; __gne_layout.num_vars];
+            __gne_write_bounds(
+                self,
+                &__gne_layout,
+                &mut ::gne_core::__private::Bounds::new(
+                    &mut lower,
+                    &mut upper,
+                    &__GNE_BOUND_SOURCES,
+                ),
+            )?;
             let mut __gne_elements = ::std::vec::Vec::with_capacity(4usize);
             {
                 for i in 0..2usize {
                     let __gne_what = || ::std::format!("car[{}].minimize[0]", i);
                     let mut __gne_vars = ::std::vec::Vec::with_capacity(2usize);
-                    let __gne_b: usize = __gne_stage_base(
+                    let __gne_b: usize = ::gne_core::__private::stage_base(
                         __gne_layout.g0_v0[i],
                         (__gne_game.horizon as isize),
                         6usize,
                         &__gne_what,
                     )?;
                     __gne_vars.push(__gne_b + 2usize);
-                    let __gne_b: usize = __gne_stage_base(
+                    let __gne_b: usize = ::gne_core::__private::stage_base(
                         __gne_layout.g0_v0[((1 - (i as isize)) as usize)],
                         (__gne_game.horizon as isize),
                         6usize,
@@ -720,14 +567,14 @@ const _: () = {
                             ::std::format!("car[{}].minimize[1][k={}]", i, k)
                         };
                         let mut __gne_vars = ::std::vec::Vec::with_capacity(2usize);
-                        let __gne_b: usize = __gne_stage_base(
+                        let __gne_b: usize = ::gne_core::__private::stage_base(
                             __gne_layout.g0_v1[i],
                             (k as isize),
                             2usize,
                             &__gne_what,
                         )?;
                         __gne_vars.push(__gne_b + 0usize);
-                        let __gne_b: usize = __gne_stage_base(
+                        let __gne_b: usize = ::gne_core::__private::stage_base(
                             __gne_layout.g0_v1[i],
                             (k as isize),
                             2usize,
@@ -757,21 +604,21 @@ const _: () = {
                             ::std::format!("car[{}].subject_to[0][k={}]", i, k)
                         };
                         let mut __gne_vars = ::std::vec::Vec::with_capacity(14usize);
-                        let __gne_b: usize = __gne_stage_base(
+                        let __gne_b: usize = ::gne_core::__private::stage_base(
                             __gne_layout.g0_v0[i],
                             (k as isize),
                             6usize,
                             &__gne_what,
                         )?;
                         __gne_vars.extend(__gne_b..__gne_b + 6usize);
-                        let __gne_b: usize = __gne_stage_base(
+                        let __gne_b: usize = ::gne_core::__private::stage_base(
                             __gne_layout.g0_v1[i],
                             (k as isize),
                             2usize,
                             &__gne_what,
                         )?;
                         __gne_vars.extend(__gne_b..__gne_b + 2usize);
-                        let __gne_b: usize = __gne_stage_base(
+                        let __gne_b: usize = ::gne_core::__private::stage_base(
                             __gne_layout.g0_v0[i],
                             (k as isize) + 1,
                             6usize,
@@ -798,28 +645,28 @@ const _: () = {
                 for k in __gne_lo..=__gne_hi {
                     let __gne_what = || ::std::format!("shared[0][k={}]", k);
                     let mut __gne_vars = ::std::vec::Vec::with_capacity(4usize);
-                    let __gne_b: usize = __gne_stage_base(
+                    let __gne_b: usize = ::gne_core::__private::stage_base(
                         __gne_layout.g0_v0[((0) as usize)],
                         (k as isize),
                         6usize,
                         &__gne_what,
                     )?;
                     __gne_vars.push(__gne_b + 4usize);
-                    let __gne_b: usize = __gne_stage_base(
+                    let __gne_b: usize = ::gne_core::__private::stage_base(
                         __gne_layout.g0_v0[((0) as usize)],
                         (k as isize),
                         6usize,
                         &__gne_what,
                     )?;
                     __gne_vars.push(__gne_b + 5usize);
-                    let __gne_b: usize = __gne_stage_base(
+                    let __gne_b: usize = ::gne_core::__private::stage_base(
                         __gne_layout.g0_v0[((1) as usize)],
                         (k as isize),
                         6usize,
                         &__gne_what,
                     )?;
                     __gne_vars.push(__gne_b + 4usize);
-                    let __gne_b: usize = __gne_stage_base(
+                    let __gne_b: usize = ::gne_core::__private::stage_base(
                         __gne_layout.g0_v0[((1) as usize)],
                         (k as isize),
                         6usize,
@@ -840,10 +687,41 @@ const _: () = {
             ::core::result::Result::Ok(::gne_core::game::GameStructure {
                 players: __gne_layout.players(),
                 blocks: __gne_layout.blocks(),
-                lower: __gne_bounds.lower,
-                upper: __gne_bounds.upper,
+                lower,
+                upper,
                 elements: __gne_elements,
             })
+        }
+        fn shape(
+            &self,
+        ) -> ::core::result::Result<
+            ::gne_core::game::GameShape,
+            ::gne_core::game::GameError,
+        > {
+            ::core::result::Result::Ok(
+                ::gne_core::game::GameShape::new().with("horizon", &self.horizon),
+            )
+        }
+        fn bounds(
+            &self,
+            lower: &mut [f64],
+            upper: &mut [f64],
+        ) -> ::core::result::Result<(), ::gne_core::game::GameError> {
+            let __gne_layout = __gne_layout(self)?;
+            ::gne_core::__private::check_bounds_len(
+                lower,
+                upper,
+                __gne_layout.num_vars,
+            )?;
+            __gne_write_bounds(
+                self,
+                &__gne_layout,
+                &mut ::gne_core::__private::Bounds::new(
+                    lower,
+                    upper,
+                    &__GNE_BOUND_SOURCES,
+                ),
+            )
         }
         fn eval_element(
             &self,
@@ -942,10 +820,10 @@ const _: () = {
                     {
                         let __gne_p = 0usize;
                         RacingCarProfile {
-                            x: __gne_read_staged::<
+                            x: ::gne_core::__private::read_staged::<
                                 6usize,
                             >(x, __gne_layout.g0_v0[__gne_p]),
-                            u: __gne_read_staged::<
+                            u: ::gne_core::__private::read_staged::<
                                 2usize,
                             >(x, __gne_layout.g0_v1[__gne_p]),
                         }
@@ -953,10 +831,10 @@ const _: () = {
                     {
                         let __gne_p = 1usize;
                         RacingCarProfile {
-                            x: __gne_read_staged::<
+                            x: ::gne_core::__private::read_staged::<
                                 6usize,
                             >(x, __gne_layout.g0_v0[__gne_p]),
-                            u: __gne_read_staged::<
+                            u: ::gne_core::__private::read_staged::<
                                 2usize,
                             >(x, __gne_layout.g0_v1[__gne_p]),
                         }
@@ -978,7 +856,7 @@ const _: () = {
             let mut x = ::std::vec![0.0; __gne_layout.num_vars];
             for __gne_p in 0..2usize {
                 let __gne_player = &profile.car[__gne_p];
-                __gne_write_staged::<
+                ::gne_core::__private::write_staged::<
                     6usize,
                 >(
                     &mut x,
@@ -986,7 +864,7 @@ const _: () = {
                     &__gne_player.x,
                     &::std::format!("{}[{}].{}", "car", __gne_p, "x"),
                 )?;
-                __gne_write_staged::<
+                ::gne_core::__private::write_staged::<
                     2usize,
                 >(
                     &mut x,

@@ -102,133 +102,7 @@ pub struct ThreeCarsProfile {
 )]
 const _: () = {
     /// Where each simple bound comes from: (statement, parameters it reads).
-    const __GNE_BOUND_SOURCES: [(&str, &str); 0usize] = [];
-    /// The next block of `dim` components per stage over `first..end`,
-    /// starting at `*offset`: `(offset, first, end)`.
-    fn __gne_block(
-        offset: &mut usize,
-        first: usize,
-        end: usize,
-        dim: usize,
-    ) -> ::core::result::Result<(usize, usize, usize), ::gne_core::game::GameError> {
-        let start = *offset;
-        *offset = (end - first)
-            .checked_mul(dim)
-            .and_then(|len| start.checked_add(len))
-            .ok_or_else(|| ::gne_core::game::GameError::Structure(
-                ::std::string::String::from("the number of variables overflows usize"),
-            ))?;
-        ::core::result::Result::Ok((start, first, end))
-    }
-    /// Box bounds being collected, with the statement that set each one.
-    struct __GneBounds {
-        lower: ::std::vec::Vec<f64>,
-        upper: ::std::vec::Vec<f64>,
-        lower_from: ::std::vec::Vec<usize>,
-        upper_from: ::std::vec::Vec<usize>,
-    }
-    impl __GneBounds {
-        fn new(n: usize) -> Self {
-            __GneBounds {
-                lower: ::std::vec![f64::NEG_INFINITY; n],
-                upper: ::std::vec![f64::INFINITY; n],
-                lower_from: ::std::vec![usize::MAX; n],
-                upper_from: ::std::vec![usize::MAX; n],
-            }
-        }
-        fn error(
-            source: usize,
-            other: usize,
-            reason: ::std::string::String,
-        ) -> ::gne_core::game::GameError {
-            let params = [source, other]
-                .iter()
-                .filter_map(|s| __GNE_BOUND_SOURCES.get(*s))
-                .map(|s| s.1)
-                .find(|p| !p.is_empty());
-            match params {
-                ::core::option::Option::Some(name) => {
-                    ::gne_core::game::GameError::InvalidParameter {
-                        name: name.to_string(),
-                        reason,
-                    }
-                }
-                ::core::option::Option::None => {
-                    ::gne_core::game::GameError::Structure(reason)
-                }
-            }
-        }
-        /// Intersects the bounds of `index` with `[lower, upper]`.
-        fn apply(
-            &mut self,
-            index: usize,
-            lower: ::core::option::Option<f64>,
-            upper: ::core::option::Option<f64>,
-            source: usize,
-            what: &dyn Fn() -> ::std::string::String,
-        ) -> ::core::result::Result<(), ::gne_core::game::GameError> {
-            if let ::core::option::Option::Some(lo) = lower {
-                if lo.is_nan() || lo == f64::INFINITY {
-                    return ::core::result::Result::Err(
-                        Self::error(
-                            source,
-                            usize::MAX,
-                            ::std::format!(
-                                "{}: the lower bound is {}; give a finite number (or -inf for none)",
-                                what(), lo
-                            ),
-                        ),
-                    );
-                }
-                if lo > self.lower[index] {
-                    self.lower[index] = lo;
-                    self.lower_from[index] = source;
-                }
-            }
-            if let ::core::option::Option::Some(hi) = upper {
-                if hi.is_nan() || hi == f64::NEG_INFINITY {
-                    return ::core::result::Result::Err(
-                        Self::error(
-                            source,
-                            usize::MAX,
-                            ::std::format!(
-                                "{}: the upper bound is {}; give a finite number (or inf for none)",
-                                what(), hi
-                            ),
-                        ),
-                    );
-                }
-                if hi < self.upper[index] {
-                    self.upper[index] = hi;
-                    self.upper_from[index] = source;
-                }
-            }
-            if self.lower[index] > self.upper[index] {
-                let other = if self.lower_from[index] == source {
-                    self.upper_from[index]
-                } else {
-                    self.lower_from[index]
-                };
-                let other_text = __GNE_BOUND_SOURCES.get(other).map_or("", |s| s.0);
-                let note = if other != source && !other_text.is_empty() {
-                    ::std::format!(" (the other bound comes from {})", other_text)
-                } else {
-                    ::std::string::String::new()
-                };
-                return ::core::result::Result::Err(
-                    Self::error(
-                        source,
-                        other,
-                        ::std::format!(
-                            "{}: the lower bound {} is above the upper bound {}{}",
-                            what(), self.lower[index], self.upper[index], note
-                        ),
-                    ),
-                );
-            }
-            ::core::result::Result::Ok(())
-        }
-    }
+    static __GNE_BOUND_SOURCES: [(&str, &str); 0usize] = [];
     /// Offsets of every variable block for the current parameters.
     struct __GneLayout {
         num_vars: usize,
@@ -358,22 +232,22 @@ const _: () = {
         {
             let __gne_p = 0usize;
             let __gne_first = __gne_off;
-            g0_v0[__gne_p] = __gne_block(&mut __gne_off, 0, 1, 1usize)?;
-            g0_v1[__gne_p] = __gne_block(&mut __gne_off, 0, 1, 1usize)?;
+            g0_v0[__gne_p] = ::gne_core::__private::block(&mut __gne_off, 0, 1, 1usize)?;
+            g0_v1[__gne_p] = ::gne_core::__private::block(&mut __gne_off, 0, 1, 1usize)?;
             g0_players[__gne_p] = (__gne_first, __gne_off);
         }
         {
             let __gne_p = 0usize;
             let __gne_first = __gne_off;
-            g1_v0[__gne_p] = __gne_block(&mut __gne_off, 0, 1, 1usize)?;
-            g1_v1[__gne_p] = __gne_block(&mut __gne_off, 0, 1, 1usize)?;
+            g1_v0[__gne_p] = ::gne_core::__private::block(&mut __gne_off, 0, 1, 1usize)?;
+            g1_v1[__gne_p] = ::gne_core::__private::block(&mut __gne_off, 0, 1, 1usize)?;
             g1_players[__gne_p] = (__gne_first, __gne_off);
         }
         {
             let __gne_p = 0usize;
             let __gne_first = __gne_off;
-            g2_v0[__gne_p] = __gne_block(&mut __gne_off, 0, 1, 1usize)?;
-            g2_v1[__gne_p] = __gne_block(&mut __gne_off, 0, 1, 1usize)?;
+            g2_v0[__gne_p] = ::gne_core::__private::block(&mut __gne_off, 0, 1, 1usize)?;
+            g2_v1[__gne_p] = ::gne_core::__private::block(&mut __gne_off, 0, 1, 1usize)?;
             g2_players[__gne_p] = (__gne_first, __gne_off);
         }
         ::core::result::Result::Ok(__GneLayout {
@@ -532,6 +406,14 @@ const _: () = {
             })
         }
     }
+    /// Evaluates every simple bound statement into `__gne_bounds`.
+    fn __gne_write_bounds(
+        __gne_game: &ThreeCars,
+        __gne_layout: &__GneLayout,
+        __gne_bounds: &mut ::gne_core::__private::Bounds<'_>,
+    ) -> ::core::result::Result<(), ::gne_core::game::GameError> {
+        ::core::result::Result::Ok(())
+    }
     impl ::gne_core::game::Game for ThreeCars {
         type Key = ThreeCarsKey;
         fn structure(
@@ -542,7 +424,17 @@ const _: () = {
         > {
             let __gne_game = self;
             let __gne_layout = __gne_layout(self)?;
-            let mut __gne_bounds = __GneBounds::new(__gne_layout.num_vars);
+            let mut lower = ::std::vec![0.0; __gne_layout.num_vars];
+            let mut upper = ::std::vec![0.0; __gne_layout.num_vars];
+            __gne_write_bounds(
+                self,
+                &__gne_layout,
+                &mut ::gne_core::__private::Bounds::new(
+                    &mut lower,
+                    &mut upper,
+                    &__GNE_BOUND_SOURCES,
+                ),
+            )?;
             let mut __gne_elements = ::std::vec::Vec::with_capacity(7usize);
             {
                 let __gne_what = || ::std::format!("car1.minimize[0]");
@@ -667,10 +559,39 @@ const _: () = {
             ::core::result::Result::Ok(::gne_core::game::GameStructure {
                 players: __gne_layout.players(),
                 blocks: __gne_layout.blocks(),
-                lower: __gne_bounds.lower,
-                upper: __gne_bounds.upper,
+                lower,
+                upper,
                 elements: __gne_elements,
             })
+        }
+        fn shape(
+            &self,
+        ) -> ::core::result::Result<
+            ::gne_core::game::GameShape,
+            ::gne_core::game::GameError,
+        > {
+            ::core::result::Result::Ok(::gne_core::game::GameShape::new())
+        }
+        fn bounds(
+            &self,
+            lower: &mut [f64],
+            upper: &mut [f64],
+        ) -> ::core::result::Result<(), ::gne_core::game::GameError> {
+            let __gne_layout = __gne_layout(self)?;
+            ::gne_core::__private::check_bounds_len(
+                lower,
+                upper,
+                __gne_layout.num_vars,
+            )?;
+            __gne_write_bounds(
+                self,
+                &__gne_layout,
+                &mut ::gne_core::__private::Bounds::new(
+                    lower,
+                    upper,
+                    &__GNE_BOUND_SOURCES,
+                ),
+            )
         }
         fn eval_element(
             &self,

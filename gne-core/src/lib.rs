@@ -12,6 +12,8 @@
 //! - [`solver`]: a sparse semismooth Newton method for MCPs.
 #![warn(missing_docs)]
 
+#[doc(hidden)]
+pub mod __private;
 pub mod element;
 mod float;
 pub mod game;

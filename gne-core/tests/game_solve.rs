@@ -72,7 +72,7 @@ fn new_parameters_reuse_the_solver_and_warm_starts_converge_fast() {
 }
 
 #[test]
-fn a_change_of_structure_rebuilds() {
+fn a_change_of_shape_is_an_error_until_recompiled() {
     let mut solver = GameSolver::new(NonConvex { two_players: false });
     let w1 = SharedWeights::normalized(solver.structure().unwrap());
     assert!(
@@ -81,7 +81,24 @@ fn a_change_of_structure_rebuilds() {
             .unwrap()
             .is_solved()
     );
+    // A second player is a new shape: refused by the update and by every
+    // solve after it, not silently rebuilt.
+    let err = solver.update_params(|g| g.two_players = true).unwrap_err();
+    let GameError::ShapeChanged { compiled, now } = &err else {
+        panic!("expected ShapeChanged, got {err:?}");
+    };
+    assert_ne!(compiled, now);
+    assert!(err.to_string().contains("recompile"), "{err}");
+    assert!(matches!(
+        solver.solve(&w1, Start::Cold),
+        Err(GameError::ShapeChanged { .. })
+    ));
+    assert_eq!(solver.rebuilds(), 1);
+    // Setting the shape back makes the compiled solver usable again.
+    solver.update_params(|g| g.two_players = false).unwrap();
+    assert!(solver.solve(&w1, Start::Cold).unwrap().is_solved());
     solver.game_mut().two_players = true;
+    solver.recompile().unwrap();
     let w2 = SharedWeights::normalized(solver.structure().unwrap());
     assert_eq!(solver.rebuilds(), 2);
     let sol = solver.solve(&w2, Start::Primal(&[1.0, 0.0])).unwrap();

@@ -3,6 +3,8 @@
 use crate::mcp::McpError;
 use crate::solver::SolverError;
 
+use super::GameShape;
+
 /// What went wrong when building or solving a game.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -70,6 +72,19 @@ pub enum GameError {
         label: String,
         /// The first non-finite output.
         output: usize,
+    },
+    /// The game's shape (a horizon, a number of stages) changed after its
+    /// solver compiled it.
+    #[error(
+        "the game's shape changed from {compiled} to {now} after its solver compiled it; \
+         a compiled game keeps its shape: call `GameSolver::recompile` for the new shape, \
+         or set the shape parameters back"
+    )]
+    ShapeChanged {
+        /// The shape the solver compiled.
+        compiled: GameShape,
+        /// The game's shape now.
+        now: GameShape,
     },
     /// The KKT system could not be built as an MCP.
     #[error("building the KKT system failed: {0}")]

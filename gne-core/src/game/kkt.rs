@@ -16,6 +16,8 @@
 //! local contribution are computed once at construction; evaluation is a
 //! gather, one element evaluation, and a scatter, with no allocation.
 
+use std::sync::Arc;
+
 use crate::element::{DerivativeOrder, ElementOutput};
 use crate::mcp::{JacobianPattern, Mcp, natural_residual};
 use crate::solver::{Solver, SolverSettings};
@@ -84,7 +86,8 @@ struct CostTerm<K> {
 /// solver can keep it across solves while the game's parameters change.
 #[derive(Debug, Clone)]
 pub(crate) struct KktAssembly<K> {
-    layout: KktLayout,
+    /// Shared with the solutions solved on it (read-only after building).
+    layout: Arc<KktLayout>,
     plans: Vec<ElementPlan<K>>,
     costs: Vec<CostTerm<K>>,
     labels: Vec<String>,
@@ -433,7 +436,7 @@ impl<K: Clone> KktAssembly<K> {
             last_error: None,
             last_error_inputs: Vec::with_capacity(max_vars),
             probe_violations: Vec::new(),
-            layout,
+            layout: Arc::new(layout),
         };
         asm.set_weights(weights)?;
         asm.set_fixed_primal(x_fixed)?;
@@ -443,7 +446,7 @@ impl<K: Clone> KktAssembly<K> {
     /// An empty stand-in, for moving an assembly in and out of a cache.
     pub(crate) fn placeholder() -> Self {
         Self {
-            layout: KktLayout::empty(),
+            layout: Arc::new(KktLayout::empty()),
             plans: Vec::new(),
             costs: Vec::new(),
             labels: Vec::new(),
@@ -486,21 +489,11 @@ impl<K: Clone> KktAssembly<K> {
         )?)
     }
 
-    /// Adopts new keys, labels and bounds from a structure with the same
-    /// sparsity (checked by the caller with [`GameStructure::same_sparsity`]).
-    pub(crate) fn refresh(&mut self, structure: &GameStructure<K>) {
-        for plan in &mut self.plans {
-            plan.key = structure.elements[plan.element].key.clone();
-        }
-        for cost in &mut self.costs {
-            cost.key = structure.elements[cost.element].key.clone();
-        }
-        for (label, el) in self.labels.iter_mut().zip(&structure.elements) {
-            label.clone_from(&el.label);
-        }
-        let (lower, upper) = self.layout.bounds(structure);
-        self.lower = lower;
-        self.upper = upper;
+    /// Adopts the bounds of `structure`, of the shape this assembly was
+    /// built for.
+    pub(crate) fn update_bounds(&mut self, structure: &GameStructure<K>) {
+        self.layout
+            .write_bounds(structure, &mut self.lower, &mut self.upper);
     }
 
     pub(crate) fn set_weights(&mut self, weights: &SharedWeights) -> Result<(), GameError> {
@@ -993,6 +986,11 @@ impl<'g, G: Game> KktSystem<'g, G> {
     /// Where everything lives in `z`.
     pub fn layout(&self) -> &KktLayout {
         &self.asm.layout
+    }
+
+    /// The layout, shared (for solutions, without a copy).
+    pub(crate) fn shared_layout(&self) -> Arc<KktLayout> {
+        Arc::clone(&self.asm.layout)
     }
 
     /// Replaces the shared weights (the pattern does not change).

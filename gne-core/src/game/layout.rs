@@ -364,12 +364,26 @@ impl KktLayout {
     pub fn bounds<K>(&self, structure: &GameStructure<K>) -> (Vec<f64>, Vec<f64>) {
         let mut lower = vec![f64::NEG_INFINITY; self.dim];
         let mut upper = vec![f64::INFINITY; self.dim];
+        self.write_bounds(structure, &mut lower, &mut upper);
+        (lower, upper)
+    }
+
+    /// As [`KktLayout::bounds`], into `lower` and `upper` of length
+    /// [`KktLayout::dim`] (entries that are not bounds of primal variables
+    /// are set too).
+    pub(crate) fn write_bounds<K>(
+        &self,
+        structure: &GameStructure<K>,
+        lower: &mut [f64],
+        upper: &mut [f64],
+    ) {
         for (z, &v) in self.z_var.iter().enumerate() {
             lower[z] = structure.lower[v];
             upper[z] = structure.upper[v];
         }
+        lower[self.z_var.len()..self.lambda_start].fill(f64::NEG_INFINITY);
+        upper[self.z_var.len()..].fill(f64::INFINITY);
         lower[self.lambda_start..].fill(0.0);
-        (lower, upper)
     }
 
     pub(crate) fn element_mult(&self, element: usize) -> usize {

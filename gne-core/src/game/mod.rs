@@ -89,6 +89,7 @@ mod kkt;
 mod layout;
 pub mod model;
 mod reference;
+mod shape;
 mod solution;
 mod solve;
 mod sweep;
@@ -104,7 +105,10 @@ pub use feasibility::{Violation, constraint_violation};
 pub use kkt::KktSystem;
 pub use layout::{KktLayout, KktRow};
 pub use model::{ElementKind, ElementSpec, Game, GameStructure, PlayerLayout, VariableBlock};
+pub use shape::{GameShape, ShapeValue};
 pub use solution::{BlockValues, ElementFailure, GameSolution};
 pub use solve::{GameSolver, GameSolverSettings, Start, solve_game};
 pub use sweep::{Sweep, SweepPass, SweepPoint, SweepSettings, sweep};
 pub use weights::SharedWeights;
+
+pub(crate) use validate::{copy_bounds, validate_bounds};

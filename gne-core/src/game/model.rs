@@ -215,6 +215,37 @@ pub trait Game {
     /// (a NaN bound, a lower bound above the upper bound, a zero horizon).
     fn structure(&self) -> Result<GameStructure<Self::Key>, crate::game::GameError>;
 
+    /// The values of the parameters that fix the game's shape (its sizes
+    /// and sparsity). A compiled [`GameSolver`](crate::game::GameSolver)
+    /// compares it after a parameter update to tell a data update from a
+    /// change of shape.
+    ///
+    /// The default fingerprints [`Game::structure`] (always right, as
+    /// costly as building the structure); `game!` returns the parameters its
+    /// indices and ranges read, which costs next to nothing.
+    ///
+    /// # Errors
+    /// As [`Game::structure`].
+    fn shape(&self) -> Result<crate::game::GameShape, crate::game::GameError> {
+        Ok(crate::game::GameShape::of_structure(&self.structure()?))
+    }
+
+    /// Writes the simple bounds for the current parameters into `lower` and
+    /// `upper` (one entry per primal variable, `-inf`/`+inf` for none):
+    /// what [`Game::structure`] would put in [`GameStructure::lower`] and
+    /// [`GameStructure::upper`], without building the rest.
+    ///
+    /// The default builds the structure and copies its bounds; `game!`
+    /// evaluates only its bound statements.
+    ///
+    /// # Errors
+    /// As [`Game::structure`]; [`GameError::LengthMismatch`](crate::game::GameError::LengthMismatch)
+    /// if the slices do not have one entry per variable.
+    fn bounds(&self, lower: &mut [f64], upper: &mut [f64]) -> Result<(), crate::game::GameError> {
+        let structure = self.structure()?;
+        crate::game::copy_bounds(&structure.lower, &structure.upper, lower, upper)
+    }
+
     /// Evaluates element `key` at `x_local`, the values of the element's
     /// variables in [`ElementSpec::vars`] order, to the requested order.
     ///

@@ -3,13 +3,21 @@
 
 use crate::element::{DerivativeOrder, ElementOutput, NonFiniteElement};
 
-use super::{Game, GameError, GameStructure};
+use super::{Game, GameError, GameShape, GameStructure};
 
 impl<G: Game + ?Sized> Game for &G {
     type Key = G::Key;
 
     fn structure(&self) -> Result<GameStructure<Self::Key>, GameError> {
         (**self).structure()
+    }
+
+    fn shape(&self) -> Result<GameShape, GameError> {
+        (**self).shape()
+    }
+
+    fn bounds(&self, lower: &mut [f64], upper: &mut [f64]) -> Result<(), GameError> {
+        (**self).bounds(lower, upper)
     }
 
     fn eval_element(

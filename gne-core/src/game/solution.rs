@@ -2,6 +2,7 @@
 //! candidate split by player, multiplier kind and named variable block.
 
 use std::ops::Range;
+use std::sync::Arc;
 
 use crate::solver::SolveReport;
 
@@ -47,7 +48,7 @@ pub struct GameSolution {
     /// from the solver's own arithmetic).
     pub evaluation_failure: Option<ElementFailure>,
     #[serde(skip)]
-    layout: KktLayout,
+    layout: Arc<KktLayout>,
 }
 
 /// An element that could not be evaluated: which one, which output, and at
@@ -130,7 +131,7 @@ impl GameSolution {
         costs: Vec<f64>,
         players: Vec<PlayerLayout>,
         blocks: Vec<VariableBlock>,
-        layout: KktLayout,
+        layout: Arc<KktLayout>,
     ) -> Self {
         let z = &report.z;
         let mu_start = layout.mu_range().start;

@@ -1,5 +1,5 @@
-//! Solving a game: its KKT system built once per structure, the MCP solver
-//! (and its sparse symbolic analysis) reused across solves with new
+//! Solving a game: compiled once (structure, KKT pattern, the MCP solver's
+//! sparse symbolic analysis), then solved again and again with new
 //! parameters, weights and warm starts.
 
 use std::ops::ControlFlow;
@@ -7,7 +7,10 @@ use std::ops::ControlFlow;
 use crate::solver::{IterationRecord, SolveStatus, Solver, SolverSettings};
 
 use super::kkt::KktAssembly;
-use super::{Game, GameError, GameSolution, GameStructure, KktSystem, SharedWeights};
+use super::{
+    Game, GameError, GameShape, GameSolution, GameStructure, KktSystem, SharedWeights,
+    validate_bounds,
+};
 
 /// Where a solve starts.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -79,17 +82,23 @@ impl Default for GameSolverSettings {
 
 struct Cache<K> {
     structure: GameStructure<K>,
+    /// The shape `structure` was built for.
+    shape: GameShape,
     asm: KktAssembly<K>,
     solver: Solver,
     /// Elements kept dense in the pattern: their probed sparsity missed an
     /// entry in an earlier solve.
     dense: Vec<usize>,
+    /// Bounds being read after a parameter update, kept apart until valid.
+    next_lower: Vec<f64>,
+    next_upper: Vec<f64>,
 }
 
 impl<K: Clone> Cache<K> {
     fn new<G: Game<Key = K>>(
         game: &G,
         structure: GameStructure<K>,
+        shape: GameShape,
         settings: &SolverSettings,
         dense: Vec<usize>,
     ) -> Result<Self, GameError> {
@@ -100,33 +109,55 @@ impl<K: Clone> Cache<K> {
         let solver = asm.solver(settings)?;
         Ok(Self {
             structure,
+            shape,
             asm,
             solver,
             dense,
+            next_lower: Vec::new(),
+            next_upper: Vec::new(),
         })
+    }
+
+    /// Re-reads the game's bounds for its current parameters; on an error
+    /// the old bounds stay.
+    fn update_bounds<G: Game<Key = K>>(&mut self, game: &G) -> Result<(), GameError> {
+        let n = self.structure.num_vars();
+        self.next_lower.resize(n, 0.0);
+        self.next_upper.resize(n, 0.0);
+        game.bounds(&mut self.next_lower, &mut self.next_upper)?;
+        validate_bounds(&self.next_lower, &self.next_upper)?;
+        std::mem::swap(&mut self.structure.lower, &mut self.next_lower);
+        std::mem::swap(&mut self.structure.upper, &mut self.next_upper);
+        self.asm.update_bounds(&self.structure);
+        Ok(())
     }
 }
 
-/// Solves a game for given shared weights, keeping the KKT assembly and the
-/// solver's symbolic analysis across solves.
+/// Solves a game for given shared weights: compiles it once (its
+/// structure, KKT pattern and the solver's symbolic analysis) and reuses
+/// that across solves with new parameters, weights and warm starts.
 ///
-/// Parameters live in the game value: change them through
-/// [`GameSolver::game_mut`] and solve again. Each solve asks the game for its
-/// structure; if the sparsity is unchanged (same players and elements, as in
-/// closed-loop control with new initial states), the KKT assembly and the
-/// solver are reused and only keys and bounds are refreshed; otherwise both
-/// are rebuilt ([`GameSolver::rebuilds`] counts this).
+/// Parameters live in the game value: change them with
+/// [`GameSolver::update_params`] (or [`GameSolver::game_mut`]) and solve
+/// again. After a change the solver re-reads only the game's bounds
+/// ([`Game::bounds`]) and checks that its [shape](Game::shape) is the one
+/// it compiled; a changed shape (a new horizon) is
+/// [`GameError::ShapeChanged`] until [`GameSolver::recompile`] is called.
 ///
 /// See the [module example](crate::game) for a complete round trip.
 pub struct GameSolver<G: Game> {
     game: G,
     settings: GameSolverSettings,
     cache: Option<Cache<G::Key>>,
+    /// The game's parameters may have changed since the cache last read
+    /// its bounds.
+    params_changed: bool,
     rebuilds: usize,
 }
 
 impl<G: Game> GameSolver<G> {
-    /// A solver for `game` with default settings.
+    /// A solver for `game` with default settings (compiled at the first
+    /// solve or [`GameSolver::structure`] call).
     pub fn new(game: G) -> Self {
         Self::with_settings(game, GameSolverSettings::default())
     }
@@ -137,6 +168,7 @@ impl<G: Game> GameSolver<G> {
             game,
             settings,
             cache: None,
+            params_changed: false,
             rebuilds: 0,
         }
     }
@@ -146,14 +178,89 @@ impl<G: Game> GameSolver<G> {
         &self.game
     }
 
-    /// The game, to change its parameters before the next solve.
+    /// The game, to change its parameters before the next solve, which
+    /// re-reads the bounds and checks the shape (as
+    /// [`GameSolver::update_params`] does at once).
     pub fn game_mut(&mut self) -> &mut G {
+        self.params_changed = true;
         &mut self.game
     }
 
-    /// Gives the game back.
-    pub fn into_game(self) -> G {
-        self.game
+    /// Changes the game's parameters with `update` and re-reads its bounds,
+    /// keeping everything compiled.
+    ///
+    /// ```
+    /// # use gne_core::game::*;
+    /// # use gne_core::element::{evaluate, DerivativeOrder, ElementFn, ElementOutput, NonFiniteElement};
+    /// # use num_dual::DualNum;
+    /// /// One player, `min (x - target)^2` over `x in [0, cap]`.
+    /// struct Target { target: f64, cap: f64 }
+    /// struct Cost(f64);
+    /// impl ElementFn<1, 1> for Cost {
+    ///     fn eval<D: DualNum<Primitive = f64> + Copy>(&self, x: &[D; 1]) -> [D; 1] {
+    ///         [(x[0] - self.0).powi(2)]
+    ///     }
+    /// }
+    /// impl Game for Target {
+    ///     type Key = ();
+    ///     fn structure(&self) -> Result<GameStructure<()>, GameError> {
+    ///         Ok(GameStructure {
+    ///             players: vec![PlayerLayout { name: "p".into(), vars: 0..1 }],
+    ///             blocks: vec![],
+    ///             lower: vec![0.0],
+    ///             upper: vec![self.cap],
+    ///             elements: vec![ElementSpec {
+    ///                 kind: ElementKind::Cost { player: 0 }, key: (), vars: vec![0],
+    ///                 outputs: 1, linear_vars: 0, label: "cost".into(),
+    ///             }],
+    ///         })
+    ///     }
+    ///     fn shape(&self) -> Result<GameShape, GameError> {
+    ///         Ok(GameShape::new()) // one variable, one element, always
+    ///     }
+    ///     fn bounds(&self, lower: &mut [f64], upper: &mut [f64]) -> Result<(), GameError> {
+    ///         (lower[0], upper[0]) = (0.0, self.cap);
+    ///         Ok(())
+    ///     }
+    ///     fn eval_element(&self, _: &(), x: &[f64], order: DerivativeOrder, out: &mut ElementOutput)
+    ///         -> Result<(), NonFiniteElement> {
+    ///         evaluate(&Cost(self.target), x, order, out)
+    ///     }
+    /// }
+    /// let mut solver = GameSolver::new(Target { target: 2.0, cap: 1.0 });
+    /// let weights = SharedWeights::normalized(solver.structure()?);
+    /// assert!((solver.solve(&weights, Start::Cold)?.x[0] - 1.0).abs() < 1e-9);
+    /// solver.update_params(|g| g.cap = 3.0)?;
+    /// assert!((solver.solve(&weights, Start::Cold)?.x[0] - 2.0).abs() < 1e-9);
+    /// assert_eq!(solver.rebuilds(), 1);
+    /// // An empty box is refused, and the old bounds stay.
+    /// assert!(solver.update_params(|g| g.cap = -1.0).is_err());
+    /// assert_eq!(solver.structure().map(|s| s.upper[0]).ok(), None);
+    /// solver.update_params(|g| g.cap = 3.0)?;
+    /// assert_eq!(solver.structure()?.upper[0], 3.0);
+    /// # Ok::<(), GameError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`GameError::ShapeChanged`] if the update changed the game's shape
+    /// (then every solve returns it until the shape is set back or
+    /// [`GameSolver::recompile`] is called); errors of [`Game::bounds`] and
+    /// invalid bounds (the old bounds stay, and the next solve tries again).
+    pub fn update_params(&mut self, update: impl FnOnce(&mut G)) -> Result<(), GameError> {
+        update(&mut self.game);
+        self.params_changed = true;
+        self.refresh()
+    }
+
+    /// Compiles the game again for its current parameters: the way to a new
+    /// shape (a new horizon). Weights and starts of the old shape no longer
+    /// fit.
+    ///
+    /// # Errors
+    /// As [`GameSolver::structure`].
+    pub fn recompile(&mut self) -> Result<(), GameError> {
+        self.cache = None;
+        self.refresh()
     }
 
     /// The settings.
@@ -166,17 +273,18 @@ impl<G: Game> GameSolver<G> {
         &mut self.settings
     }
 
-    /// How many times the KKT assembly and the solver were built (once, plus
-    /// once per change of sparsity).
+    /// How many times the game was compiled: once, plus once per
+    /// [`GameSolver::recompile`] and per element found denser than its probe.
     pub fn rebuilds(&self) -> usize {
         self.rebuilds
     }
 
-    /// The game's structure for its current parameters (refreshing the cache).
+    /// The compiled structure, with the bounds of the current parameters.
     ///
     /// # Errors
-    /// Errors of [`Game::structure`], [`GameStructure::validate`], or of
-    /// building the solver.
+    /// Errors of [`Game::structure`], [`GameStructure::validate`] or of
+    /// building the solver at the first call; afterwards as
+    /// [`GameSolver::update_params`].
     pub fn structure(&mut self) -> Result<&GameStructure<G::Key>, GameError> {
         self.refresh()?;
         Ok(&self.cache.as_ref().expect("refreshed").structure)
@@ -195,23 +303,35 @@ impl<G: Game> GameSolver<G> {
         Ok(KktSystem::from_assembly(&self.game, asm))
     }
 
+    /// Compiles the game if it is not yet; after a parameter change checks
+    /// its shape and re-reads its bounds.
     fn refresh(&mut self) -> Result<(), GameError> {
-        let structure = self.game.structure()?;
-        structure.validate()?;
-        if let Some(cache) = self.cache.as_mut()
-            && cache.structure.same_sparsity(&structure)
-        {
-            cache.asm.refresh(&structure);
-            cache.structure = structure;
+        let Some(cache) = self.cache.as_mut() else {
+            let structure = self.game.structure()?;
+            structure.validate()?;
+            let shape = self.game.shape()?;
+            self.cache = Some(Cache::new(
+                &self.game,
+                structure,
+                shape,
+                &self.settings.solver,
+                Vec::new(),
+            )?);
+            self.rebuilds += 1;
+            self.params_changed = false;
             return Ok(());
+        };
+        if self.params_changed {
+            let now = self.game.shape()?;
+            if now != cache.shape {
+                return Err(GameError::ShapeChanged {
+                    compiled: cache.shape.clone(),
+                    now,
+                });
+            }
+            cache.update_bounds(&self.game)?;
+            self.params_changed = false;
         }
-        self.cache = Some(Cache::new(
-            &self.game,
-            structure,
-            &self.settings.solver,
-            Vec::new(),
-        )?);
-        self.rebuilds += 1;
         Ok(())
     }
 
@@ -262,9 +382,12 @@ impl<G: Game> GameSolver<G> {
             dense.sort_unstable();
             dense.dedup();
             let structure = cache.structure.clone();
+            let shape = cache.shape.clone();
             // The structure built a cache before, so this cannot fail; if it
             // did, the old pattern (with its inexact entries) stays.
-            if let Ok(rebuilt) = Cache::new(&self.game, structure, &self.settings.solver, dense) {
+            if let Ok(rebuilt) =
+                Cache::new(&self.game, structure, shape, &self.settings.solver, dense)
+            {
                 cache = rebuilt;
                 self.rebuilds += 1;
                 let redo = result.as_ref().is_ok_and(|s| {
@@ -339,7 +462,7 @@ impl<G: Game> GameSolver<G> {
                 costs,
                 cache.structure.players.clone(),
                 cache.structure.blocks.clone(),
-                system.layout().clone(),
+                system.shared_layout(),
             );
             solution.evaluation_failure = failure;
             Ok(solution)

@@ -3,6 +3,53 @@
 
 use super::{ElementKind, GameError, GameStructure};
 
+/// Checks simple bounds: equal lengths, no NaN, none empty.
+pub(crate) fn validate_bounds(lower: &[f64], upper: &[f64]) -> Result<(), GameError> {
+    let bad = |msg: String| Err(GameError::Structure(msg));
+    if upper.len() != lower.len() {
+        return bad(format!(
+            "{} lower bounds but {} upper bounds; give one of each per variable",
+            lower.len(),
+            upper.len()
+        ));
+    }
+    for (i, (&l, &u)) in lower.iter().zip(upper).enumerate() {
+        if l.is_nan() || u.is_nan() {
+            return bad(format!(
+                "bound of variable {i} is NaN; use -inf/+inf for no bound"
+            ));
+        }
+        if l > u || l == f64::INFINITY || u == f64::NEG_INFINITY {
+            return bad(format!("bounds of variable {i} are empty: [{l}, {u}]"));
+        }
+    }
+    Ok(())
+}
+
+/// Copies bounds `from_*` into `lower`/`upper` of the same length (the
+/// default [`Game::bounds`](super::Game::bounds)).
+pub(crate) fn copy_bounds(
+    from_lower: &[f64],
+    from_upper: &[f64],
+    lower: &mut [f64],
+    upper: &mut [f64],
+) -> Result<(), GameError> {
+    for (what, to, from) in [
+        ("lower bounds", &mut *lower, from_lower),
+        ("upper bounds", &mut *upper, from_upper),
+    ] {
+        if to.len() != from.len() {
+            return Err(GameError::LengthMismatch {
+                what,
+                expected: from.len(),
+                found: to.len(),
+            });
+        }
+        to.copy_from_slice(from);
+    }
+    Ok(())
+}
+
 impl<K> GameStructure<K> {
     /// Checks that the structure is consistent: bounds of equal length, no NaN
     /// and not inverted; players tiling `0..num_vars` in order; blocks inside
@@ -15,23 +62,7 @@ impl<K> GameStructure<K> {
     pub fn validate(&self) -> Result<(), GameError> {
         let bad = |msg: String| Err(GameError::Structure(msg));
         let n = self.lower.len();
-        if self.upper.len() != n {
-            return bad(format!(
-                "{} lower bounds but {} upper bounds; give one of each per variable",
-                n,
-                self.upper.len()
-            ));
-        }
-        for (i, (&l, &u)) in self.lower.iter().zip(&self.upper).enumerate() {
-            if l.is_nan() || u.is_nan() {
-                return bad(format!(
-                    "bound of variable {i} is NaN; use -inf/+inf for no bound"
-                ));
-            }
-            if l > u || l == f64::INFINITY || u == f64::NEG_INFINITY {
-                return bad(format!("bounds of variable {i} are empty: [{l}, {u}]"));
-            }
-        }
+        validate_bounds(&self.lower, &self.upper)?;
         if self.players.is_empty() {
             return bad("the game has no players".into());
         }

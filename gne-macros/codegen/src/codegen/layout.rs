@@ -97,7 +97,7 @@ pub fn layout(game: &Game) -> TokenStream {
             };
             per_var.push(quote! {
                 #stages
-                #bf[#p] = __gne_block(&mut __gne_off, #first, #end, #dim)?;
+                #bf[#p] = ::gne_core::__private::block(&mut __gne_off, #first, #end, #dim)?;
             });
             blocks_per_var.push(quote! {
                 let (offset, first, end) = self.#bf[#p];

@@ -118,9 +118,9 @@ pub fn inherent_impl(game: &Game) -> TokenStream {
             let (vname, bf, dim) = (&var.name, block_field(g, v), var.dim);
             let value = match (var.stages.is_some(), var.vector) {
                 (false, false) => quote!(x[__gne_layout.#bf[__gne_p].0]),
-                (false, true) => quote!(__gne_read_vector::<#dim>(x, __gne_layout.#bf[__gne_p].0)),
-                (true, false) => quote!(__gne_read_staged_scalar(x, __gne_layout.#bf[__gne_p])),
-                (true, true) => quote!(__gne_read_staged::<#dim>(x, __gne_layout.#bf[__gne_p])),
+                (false, true) => quote!(::gne_core::__private::read_vector::<#dim>(x, __gne_layout.#bf[__gne_p].0)),
+                (true, false) => quote!(::gne_core::__private::read_staged_scalar(x, __gne_layout.#bf[__gne_p])),
+                (true, true) => quote!(::gne_core::__private::read_staged::<#dim>(x, __gne_layout.#bf[__gne_p])),
             };
             quote!(#vname: #value)
         });
@@ -147,8 +147,8 @@ pub fn inherent_impl(game: &Game) -> TokenStream {
                     let __gne_at = __gne_layout.#bf[__gne_p].0;
                     x[__gne_at..__gne_at + #dim].copy_from_slice(&__gne_player.#vname);
                 },
-                (true, false) => quote!(__gne_write_staged_scalar(&mut x, __gne_layout.#bf[__gne_p], &__gne_player.#vname, #what)?;),
-                (true, true) => quote!(__gne_write_staged::<#dim>(&mut x, __gne_layout.#bf[__gne_p], &__gne_player.#vname, #what)?;),
+                (true, false) => quote!(::gne_core::__private::write_staged_scalar(&mut x, __gne_layout.#bf[__gne_p], &__gne_player.#vname, #what)?;),
+                (true, true) => quote!(::gne_core::__private::write_staged::<#dim>(&mut x, __gne_layout.#bf[__gne_p], &__gne_player.#vname, #what)?;),
             }
         });
         let writes: Vec<TokenStream> = writes.collect();

@@ -1,5 +1,7 @@
 //! `impl Game`: `structure()` (layout, box bounds, element specs with
-//! their global variable indices) and `eval_element()` (dispatch on the key).
+//! their global variable indices), `shape()` (the parameters indices and
+//! ranges read), `bounds()` (the bound statements alone) and
+//! `eval_element()` (dispatch on the key).
 
 use proc_macro2::TokenStream;
 use quote::quote;
@@ -40,24 +42,57 @@ pub fn game_impl(game: &Game) -> TokenStream {
         }
     });
     let nelements = game.elements.len();
+    let shape = game.shape_params.iter().map(|p| {
+        let text = p.to_string();
+        quote!(.with(#text, &self.#p))
+    });
     quote! {
+        /// Evaluates every simple bound statement into `__gne_bounds`.
+        fn __gne_write_bounds(
+            __gne_game: &#name,
+            __gne_layout: &__GneLayout,
+            __gne_bounds: &mut ::gne_core::__private::Bounds<'_>,
+        ) -> ::core::result::Result<(), ::gne_core::game::GameError> {
+            #(#bounds)*
+            ::core::result::Result::Ok(())
+        }
+
         impl ::gne_core::game::Game for #name {
             type Key = #key;
 
             fn structure(&self) -> ::core::result::Result<::gne_core::game::GameStructure<#key>, ::gne_core::game::GameError> {
                 let __gne_game = self;
                 let __gne_layout = __gne_layout(self)?;
-                let mut __gne_bounds = __GneBounds::new(__gne_layout.num_vars);
-                #(#bounds)*
+                let mut lower = ::std::vec![0.0; __gne_layout.num_vars];
+                let mut upper = ::std::vec![0.0; __gne_layout.num_vars];
+                __gne_write_bounds(
+                    self,
+                    &__gne_layout,
+                    &mut ::gne_core::__private::Bounds::new(&mut lower, &mut upper, &__GNE_BOUND_SOURCES),
+                )?;
                 let mut __gne_elements = ::std::vec::Vec::with_capacity(#nelements);
                 #(#elements)*
                 ::core::result::Result::Ok(::gne_core::game::GameStructure {
                     players: __gne_layout.players(),
                     blocks: __gne_layout.blocks(),
-                    lower: __gne_bounds.lower,
-                    upper: __gne_bounds.upper,
+                    lower,
+                    upper,
                     elements: __gne_elements,
                 })
+            }
+
+            fn shape(&self) -> ::core::result::Result<::gne_core::game::GameShape, ::gne_core::game::GameError> {
+                ::core::result::Result::Ok(::gne_core::game::GameShape::new() #(#shape)*)
+            }
+
+            fn bounds(&self, lower: &mut [f64], upper: &mut [f64]) -> ::core::result::Result<(), ::gne_core::game::GameError> {
+                let __gne_layout = __gne_layout(self)?;
+                ::gne_core::__private::check_bounds_len(lower, upper, __gne_layout.num_vars)?;
+                __gne_write_bounds(
+                    self,
+                    &__gne_layout,
+                    &mut ::gne_core::__private::Bounds::new(lower, upper, &__GNE_BOUND_SOURCES),
+                )
             }
 
             fn eval_element(
@@ -75,7 +110,7 @@ pub fn game_impl(game: &Game) -> TokenStream {
     }
 }
 
-/// `__gne_stage_base(..)?`: the index of the first component of a reference.
+/// `stage_base(..)?`: the index of the first component of a reference.
 fn base_index(game: &Game, key: &RefKey) -> TokenStream {
     let field = block_field(key.group, key.var);
     let p = &key.player.runtime;
@@ -83,7 +118,7 @@ fn base_index(game: &Game, key: &RefKey) -> TokenStream {
     match &key.stage {
         Some(s) => {
             let stage = s.signed_tokens();
-            quote!(__gne_stage_base(__gne_layout.#field[#p], #stage, #dim, &__gne_what)?)
+            quote!(::gne_core::__private::stage_base(__gne_layout.#field[#p], #stage, #dim, &__gne_what)?)
         }
         None => quote!(__gne_layout.#field[#p].0),
     }
@@ -172,7 +207,7 @@ fn bound_code(game: &Game, n: usize, b: &BoundTemplate) -> TokenStream {
             );
             let j = j.signed_tokens();
             quote! {
-                let __gne_c = __gne_component(#j, #d, &__gne_what)?;
+                let __gne_c = ::gne_core::__private::component(#j, #d, &__gne_what)?;
                 __gne_bounds.apply(__gne_at + __gne_c, #lo, #hi, #n, &__gne_what)?;
             }
         }
@@ -208,11 +243,11 @@ fn element_code(game: &Game, t: &ElementTemplate) -> TokenStream {
     });
     let components = t.runtime_components.iter().map(|(_, j, dim)| {
         let j = j.signed_tokens();
-        quote!(__gne_component(#j, #dim, &__gne_what)?;)
+        quote!(::gne_core::__private::component(#j, #dim, &__gne_what)?;)
     });
     let distinct = t
         .check_duplicates
-        .then(|| quote!(__gne_distinct(&__gne_vars, &__gne_what)?;));
+        .then(|| quote!(::gne_core::__private::distinct(&__gne_vars, &__gne_what)?;));
     let player = match t.site.group {
         Some(g) => {
             let first = game.groups[g].first_player;

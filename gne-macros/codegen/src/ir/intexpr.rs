@@ -103,6 +103,7 @@ impl Scope<'_, '_> {
                     }),
                     Resolved::Param(param) => {
                         params.push(id.to_string());
+                        self.names.shape_params.borrow_mut().insert(id.to_string());
                         let tokens = quote_spanned!(id.span()=> __gne_game.#id);
                         match &param.kind {
                             ValueKind::Int => Some(Node {

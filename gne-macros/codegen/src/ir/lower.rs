@@ -27,9 +27,10 @@ pub fn lower(def: GameDef) -> syn::Result<Game> {
     let mut errors = Errors::default();
     let params = lower_params(&def, &mut errors);
     let mut groups = declare_groups(&def, &params, &mut errors);
-    let ranges = {
+    let (ranges, mut shape_params) = {
         let names = Names::new(&params, &groups);
-        stage_ranges(&def, &names, &mut errors)
+        let ranges = stage_ranges(&def, &names, &mut errors);
+        (ranges, names.shape_params.take())
     };
     for (g, vars) in ranges.into_iter().enumerate() {
         for (v, range) in vars.into_iter().enumerate() {
@@ -75,8 +76,15 @@ pub fn lower(def: GameDef) -> syn::Result<Game> {
     };
     walker.items(&def.shared, &mut Vec::new());
     errors.finish()?;
+    shape_params.append(&mut names.shape_params.take());
     drop(names);
+    let shape_params = params
+        .iter()
+        .filter(|p| shape_params.contains(&p.name.to_string()))
+        .map(|p| p.name.clone())
+        .collect();
     Ok(Game {
+        shape_params,
         attrs: def.attrs,
         vis: def.vis,
         name: def.name,

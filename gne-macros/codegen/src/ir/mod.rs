@@ -26,6 +26,9 @@ pub struct Game {
     pub name: Ident,
     /// Runtime parameters (fields of the struct).
     pub params: Vec<Param>,
+    /// The parameters read by an index or a range (they fix the game's
+    /// shape), in declaration order.
+    pub shape_params: Vec<Ident>,
     /// Players: single players are groups of one.
     pub groups: Vec<Group>,
     /// Cost terms and constraints that become elements.

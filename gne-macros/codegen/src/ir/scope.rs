@@ -2,8 +2,8 @@
 //! compile-time environments (player index, constant-range loop variables)
 //! over which player indices are evaluated.
 
-use std::cell::OnceCell;
-use std::collections::HashMap;
+use std::cell::{OnceCell, RefCell};
+use std::collections::{BTreeSet, HashMap};
 
 use syn::{BinOp, Expr, Ident, UnOp};
 
@@ -17,6 +17,8 @@ pub struct Names<'g> {
     pub groups: &'g [Group],
     /// Player groups by name.
     pub group_by_name: HashMap<String, usize>,
+    /// Parameters read by an index or a range: they fix the game's shape.
+    pub shape_params: RefCell<BTreeSet<String>>,
 }
 
 impl<'g> Names<'g> {
@@ -34,6 +36,7 @@ impl<'g> Names<'g> {
             params: by_param,
             groups,
             group_by_name: by_group,
+            shape_params: RefCell::new(BTreeSet::new()),
         }
     }
 }
