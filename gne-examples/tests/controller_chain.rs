@@ -1,0 +1,377 @@
+//! The closed-loop game controller's chain of attempts, driven through
+//! `CarController::control` only: the exact game (solved), the relaxed game
+//! when the exact one is infeasible (cars overlapping), and the kept plan
+//! when nothing solves (a car already leaving the track); and the factory
+//! the `gne` command uses, which must build each car's controller with that
+//! car's `alpha`.
+//!
+//! Every applied input is checked against a game solved here with
+//! `GameSolver` (its equilibrium certified where it matters), and every
+//! "the game cannot be solved" claim against a bound worked out by hand.
+
+use gne_core::game::{
+    CertificateSettings, GameSolution, GameSolver, SharedWeights, Start, certify_solution,
+};
+use gne_examples::bicycle::{L_F, L_R, initial_state, rk4_step, simulate};
+use gne_examples::racing::game::{ACCEL_LIMIT, D_SAFE, DEFAULT_HORIZON, DT, STEER_LIMIT};
+use gne_examples::racing::plan::zero_input_rollout;
+use gne_examples::racing::sweep::qualitative_initial_states;
+use gne_examples::racing::{GameController, GameControllers, RacingGame, RelaxedRacingGame};
+use gne_examples::sim::{CarController, ControlStep, JointState, SolveOutcome};
+use gne_examples::study::{ControllerFactory, ControllerRequest, Scenario, StudyConfig};
+use gne_examples::track::Track;
+
+const V_MAX: [f64; 2] = [3.0, 3.0];
+const N: usize = 6;
+
+/// The exact game at `init` with weights `[1, alpha]`, solved from the
+/// zero-input rollout with the solver's default settings.
+fn exact(track: &Track, init: JointState, v_max: [f64; 2], n: usize, alpha: f64) -> GameSolution {
+    let mut solver = GameSolver::new(RacingGame::new(track.clone(), init, v_max, n));
+    let structure = solver.structure().unwrap().clone();
+    let weights = SharedWeights::per_player(&structure, &[1.0, alpha]).unwrap();
+    let rollout = zero_input_rollout(
+        &solver.game().model(),
+        &structure.blocks,
+        structure.num_vars(),
+    );
+    solver.solve(&weights, Start::Primal(&rollout)).unwrap()
+}
+
+/// The relaxed game (collision as a penalty, normalized weights) at `init`.
+fn relaxed(track: &Track, init: JointState, n: usize) -> GameSolution {
+    let game = RelaxedRacingGame::relaxing(&RacingGame::new(track.clone(), init, V_MAX, n));
+    let mut solver = GameSolver::new(game);
+    let structure = solver.structure().unwrap().clone();
+    let rollout = zero_input_rollout(
+        &solver.game().model(),
+        &structure.blocks,
+        structure.num_vars(),
+    );
+    solver
+        .solve(
+            &SharedWeights::normalized(&structure),
+            Start::Primal(&rollout),
+        )
+        .unwrap()
+}
+
+/// Car `car`'s planned input at stage `k` of a solution.
+fn input(s: &GameSolution, car: usize, k: usize) -> [f64; 2] {
+    let b = s
+        .blocks
+        .iter()
+        .find(|b| b.player == car && b.name == "u")
+        .expect("the racing games declare u for each car");
+    let i = b.index(k, 0).expect("stage within the horizon");
+    [s.x[i], s.x[i + 1]]
+}
+
+/// Car `car`'s planned state at stage `k` of a solution.
+fn state(s: &GameSolution, car: usize, k: usize) -> [f64; 6] {
+    let b = s
+        .blocks
+        .iter()
+        .find(|b| b.player == car && b.name == "x")
+        .expect("the racing games declare x for each car");
+    let i = b.index(k, 0).expect("stage within the horizon");
+    std::array::from_fn(|j| s.x[i + j])
+}
+
+fn gap(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).abs().max((a[1] - b[1]).abs())
+}
+
+fn assert_input(step: &ControlStep, want: [f64; 2], what: &str) {
+    assert!(
+        gap(step.input, want) < 1e-7,
+        "{what}: applied {:?}, expected {want:?}",
+        step.input
+    );
+    assert!(
+        step.solve_time_s.is_finite() && step.solve_time_s > 0.0,
+        "{what}: solve time {}",
+        step.solve_time_s
+    );
+}
+
+/// One plant period (0.1 s, 10 RK4 sub-steps) of both cars under `inputs`.
+fn advance(track: &Track, states: JointState, inputs: [[f64; 2]; 2]) -> JointState {
+    [0, 1].map(|car| simulate(track, states[car], inputs[car], 0.1, 10))
+}
+
+/// Cars 2 m apart on lanes 0.6 m apart, car 2 behind: they cannot meet
+/// within the horizon, the collision constraint is inactive and the
+/// equilibrium is each car's own optimal control, whatever the start (so a
+/// controller coming from any plan must land on the one solved here).
+fn far_apart(track: &Track) -> JointState {
+    [
+        initial_state(track, 3.0, 0.3, 1.5),
+        initial_state(track, 1.0, -0.3, 2.0),
+    ]
+}
+
+/// A state that makes every game of the controller infeasible: car 2 just
+/// inside the left edge of the straight, heading 1 rad off the centreline
+/// at 2 m/s. Whatever the input, its `e_y` at the first stage is beyond
+/// the half-width (checked by hand below), so neither the exact nor the
+/// relaxed game (which only softens the collision) has a feasible point.
+fn leaving_the_track(track: &Track, others: JointState) -> JointState {
+    let h = track.half_width();
+    let mut states = others;
+    let s = others[1][2];
+    let [x, y] = track.to_global(s, h - 0.01);
+    states[1] = [2.0, 1.0, s, h - 0.01, x, y];
+    states
+}
+
+/// The smallest first-stage `e_y` of the leaving car over a grid of
+/// admissible inputs, corners included (a numerical check beside the
+/// bound worked out in the test).
+fn smallest_next_e_y(track: &Track, x: &[f64; 6]) -> f64 {
+    let mut lowest = f64::INFINITY;
+    for i in 0..=8 {
+        for j in 0..=8 {
+            let a = -ACCEL_LIMIT + 2.0 * ACCEL_LIMIT * i as f64 / 8.0;
+            let d = -STEER_LIMIT + 2.0 * STEER_LIMIT * j as f64 / 8.0;
+            lowest = lowest.min(rk4_step(track, x, &[a, d], DT)[3]);
+        }
+    }
+    lowest
+}
+
+#[test]
+fn the_exact_game_is_solved_first_and_from_the_plan_next_period() {
+    let track = Track::straight();
+    let init = qualitative_initial_states(&track);
+    let alpha = 0.5;
+    let mut cars = [0, 1].map(|car| {
+        GameController::new(RacingGame::new(track.clone(), init, V_MAX, N), car, alpha).unwrap()
+    });
+    let own = exact(&track, init, V_MAX, N, alpha);
+    assert!(own.is_solved(), "{:?}", own.report.status);
+    // What we compare with is an equilibrium, and the collision constraint
+    // is active in it (so alpha matters).
+    let rollout = zero_input_rollout(
+        &RacingGame::new(track.clone(), init, V_MAX, N).model(),
+        &own.blocks,
+        own.x.len(),
+    );
+    let cert = certify_solution(
+        &RacingGame::new(track.clone(), init, V_MAX, N),
+        &own,
+        &CertificateSettings::default(),
+        std::slice::from_ref(&rollout),
+    )
+    .unwrap();
+    assert!(cert.certified, "{cert:?}");
+    assert!(own.sigma.iter().any(|&s| s > 1e-3), "{:?}", own.sigma);
+    let normalized = exact(&track, init, V_MAX, N, 1.0);
+    assert!(gap(input(&normalized, 1, 0), input(&own, 1, 0)) > 1e-4);
+
+    for (car, controller) in cars.iter_mut().enumerate() {
+        let step = controller.control(0, &init).unwrap();
+        assert_eq!(step.outcome, SolveOutcome::Solved);
+        assert_input(&step, input(&own, car, 0), &format!("car {car}, period 0"));
+    }
+    // Next period from where the plant takes both cars: the controller
+    // warm-starts from its shifted plan; it must land on the equilibrium of
+    // the new state's game.
+    let next = advance(&track, init, [input(&own, 0, 0), input(&own, 1, 0)]);
+    let own_next = exact(&track, next, V_MAX, N, alpha);
+    assert!(own_next.is_solved());
+    for (car, controller) in cars.iter_mut().enumerate() {
+        let step = controller.control(1, &next).unwrap();
+        assert_eq!(step.outcome, SolveOutcome::Solved);
+        assert_input(
+            &step,
+            input(&own_next, car, 0),
+            &format!("car {car}, period 1"),
+        );
+    }
+}
+
+#[test]
+fn overlapping_cars_fall_back_to_the_relaxed_game_and_keep_its_plan() {
+    let track = Track::straight();
+    // 5 cm apart at 1 m/s: in one 0.1 s stage a car moves at most
+    // v dt + a_max dt^2 / 2 = 0.1105 m, so the cars are at most
+    // 0.05 + 2 * 0.1105 = 0.271 < d_safe = 0.4 apart at stage 1. The exact
+    // game has no feasible point.
+    let overlap = [
+        initial_state(&track, 1.0, 0.0, 1.0),
+        initial_state(&track, 1.0, 0.05, 1.0),
+    ];
+    const { assert!(0.05 + 2.0 * (1.0 * DT + 0.5 * ACCEL_LIMIT * DT * DT) < D_SAFE) };
+    let own_exact = exact(&track, overlap, V_MAX, N, 0.5);
+    assert!(!own_exact.is_solved(), "the exact game is infeasible");
+    let own = relaxed(&track, overlap, N);
+    assert!(own.is_solved(), "{:?}", own.report.status);
+    // The relaxed plan does violate d_safe: it is no exact equilibrium.
+    let (p1, p2) = (state(&own, 0, 1), state(&own, 1, 1));
+    assert!((p1[4] - p2[4]).hypot(p1[5] - p2[5]) < D_SAFE);
+
+    let mut controller =
+        GameController::new(RacingGame::new(track.clone(), overlap, V_MAX, N), 1, 0.5).unwrap();
+    let step = controller.control(0, &overlap).unwrap();
+    assert_eq!(step.outcome, SolveOutcome::Relaxed);
+    assert_input(&step, input(&own, 1, 0), "relaxed");
+
+    // Nothing solves next: the car applies the relaxed plan's next input.
+    let stuck = leaving_the_track(&track, overlap);
+    let step = controller.control(1, &stuck).unwrap();
+    assert_eq!(step.outcome, SolveOutcome::Failed);
+    assert_input(&step, input(&own, 1, 1), "failed after relaxed");
+
+    // Cars far apart again: the exact game is solved.
+    let apart = far_apart(&track);
+    let own_apart = exact(&track, apart, V_MAX, N, 0.5);
+    assert!(own_apart.is_solved());
+    let step = controller.control(2, &apart).unwrap();
+    assert_eq!(step.outcome, SolveOutcome::Solved);
+    assert_input(&step, input(&own_apart, 1, 0), "solved after failed");
+}
+
+#[test]
+fn when_nothing_solves_the_shifted_plan_is_kept() {
+    let track = Track::straight();
+    let init = qualitative_initial_states(&track);
+    let stuck = leaving_the_track(&track, init);
+    // The hand check that the stuck state is infeasible: the slowest
+    // lateral drift still ends beyond the half-width after one stage...
+    let lowest = smallest_next_e_y(&track, &stuck[1]);
+    assert!(lowest > track.half_width() + 0.05, "{lowest}");
+    // ... and not only on the grid. On the straight e_y' = v sin(e_psi +
+    // beta) and e_psi' = v sin(beta) / l_r, with |beta| <= beta_max =
+    // atan(l_r / (l_f + l_r) tan(delta_max)) and v within 2 -+ 2.1 dt over
+    // the stage; every RK4 stage slope is one of these rates at a state
+    // within those bounds, so the stage's drift is at least
+    // dt v_min sin(e_psi_min - beta_max) (the angle stays in (0, pi - that)).
+    let beta_max = (L_R / (L_F + L_R) * STEER_LIMIT.tan()).atan();
+    let (v_min, v_top) = (2.0 - ACCEL_LIMIT * DT, 2.0 + ACCEL_LIMIT * DT);
+    let psi_min = 1.0 - DT * v_top * beta_max.sin() / L_R;
+    let psi_top = 1.0 + DT * v_top * beta_max.sin() / L_R;
+    assert!(
+        psi_min - beta_max > 0.0
+            && psi_top + beta_max < std::f64::consts::PI - (psi_min - beta_max)
+    );
+    let drift = DT * v_min * (psi_min - beta_max).sin();
+    assert!(drift > 0.01, "{drift}");
+
+    let alpha = 0.5;
+    let own = exact(&track, init, V_MAX, N, alpha);
+    assert!(own.is_solved());
+    let mut controller =
+        GameController::new(RacingGame::new(track.clone(), init, V_MAX, N), 1, alpha).unwrap();
+    let step = controller.control(0, &init).unwrap();
+    assert_eq!(step.outcome, SolveOutcome::Solved);
+    assert_input(&step, input(&own, 1, 0), "period 0");
+    // Each failed period shifts the plan once more: inputs u_1, u_2, ...,
+    // and the last input repeats once the plan runs out.
+    for period in 1..=N {
+        let step = controller.control(period, &stuck).unwrap();
+        assert_eq!(step.outcome, SolveOutcome::Failed, "period {period}");
+        assert_input(
+            &step,
+            input(&own, 1, period.min(N - 1)),
+            &format!("failed period {period}"),
+        );
+    }
+    // And it recovers once the state allows it.
+    let apart = far_apart(&track);
+    let own_apart = exact(&track, apart, V_MAX, N, alpha);
+    let step = controller.control(N + 1, &apart).unwrap();
+    assert_eq!(step.outcome, SolveOutcome::Solved);
+    assert_input(&step, input(&own_apart, 1, 0), "recovered");
+
+    // A car that never had a plan applies zero.
+    let mut fresh =
+        GameController::new(RacingGame::new(track.clone(), init, V_MAX, N), 1, alpha).unwrap();
+    let step = fresh.control(0, &stuck).unwrap();
+    assert_eq!(step.outcome, SolveOutcome::Failed);
+    assert_eq!(step.input, [0.0, 0.0]);
+}
+
+/// Today a non-finite state is not a failed solve but an error (the game's
+/// fixed initial stage gets a NaN bound); the simulator never hands one to
+/// a controller (`run_race` rejects non-finite initial states and stops on
+/// a diverged plant). The controller stays usable afterwards.
+#[test]
+fn a_non_finite_state_is_an_error_and_the_controller_carries_on() {
+    let track = Track::straight();
+    let init = qualitative_initial_states(&track);
+    let mut controller =
+        GameController::new(RacingGame::new(track.clone(), init, V_MAX, N), 1, 0.5).unwrap();
+    assert_eq!(
+        controller.control(0, &init).unwrap().outcome,
+        SolveOutcome::Solved
+    );
+    let mut bad = init;
+    bad[0][0] = f64::NAN;
+    let err = controller.control(1, &bad).unwrap_err();
+    assert!(err.to_string().contains("init"), "{err}");
+    let apart = far_apart(&track);
+    let own = exact(&track, apart, V_MAX, N, 0.5);
+    assert!(own.sigma.iter().all(|&s| s.abs() < 1e-9), "{:?}", own.sigma);
+    let step = controller.control(2, &apart).unwrap();
+    assert_eq!(step.outcome, SolveOutcome::Solved);
+    assert_input(&step, input(&own, 1, 0), "after the error");
+}
+
+#[test]
+fn controllers_refuse_a_third_car_and_bad_alphas() {
+    let track = Track::straight();
+    let init = qualitative_initial_states(&track);
+    let game = || RacingGame::new(track.clone(), init, V_MAX, N);
+    assert!(GameController::new(game(), 2, 1.0).is_err());
+    for alpha in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert!(GameController::new(game(), 1, alpha).is_err(), "{alpha}");
+    }
+}
+
+/// The factory of `gne race`, `gne study` and `gne reproduce`: each car's
+/// controller solves the study's game (its track, both speed limits, the
+/// factory's horizon) with that car's own `alpha`.
+#[test]
+fn the_command_factory_gives_each_car_its_own_alpha() {
+    assert_eq!(GameControllers::default().horizon, DEFAULT_HORIZON);
+    let mut config = StudyConfig::paper(1, 0);
+    config.opponent_alpha = 1.0;
+    let scenario = Scenario {
+        name: "B".into(),
+        ego_alpha: 0.05,
+    };
+    config.scenarios = vec![scenario.clone()];
+    let track = config.track.clone();
+    // Car 2 (the ego) 0.55 m behind and 1 m/s faster: they meet within the
+    // horizon, so the collision constraint and hence alpha matter.
+    let initial = [
+        initial_state(&track, 1.0, 0.0, 1.5),
+        initial_state(&track, 0.45, 0.05, 2.5),
+    ];
+    let horizon = 6;
+    let factory = GameControllers { horizon };
+    let alphas = [config.opponent_alpha, scenario.ego_alpha];
+    for car in 0..2 {
+        let request = ControllerRequest {
+            car,
+            alpha: alphas[car],
+            config: &config,
+            scenario: &scenario,
+            race: 0,
+            initial,
+        };
+        let mut controller = factory.make(&request).unwrap();
+        let step = controller.control(0, &initial).unwrap();
+        assert_eq!(step.outcome, SolveOutcome::Solved, "car {car}");
+        let own = exact(&track, initial, config.v_max, horizon, alphas[car]);
+        assert!(own.is_solved());
+        assert_input(&step, input(&own, car, 0), &format!("car {car}"));
+        // The test can tell: the other car's alpha, or the default horizon,
+        // give other inputs.
+        let other = exact(&track, initial, config.v_max, horizon, alphas[1 - car]);
+        assert!(gap(step.input, input(&other, car, 0)) > 1e-5, "car {car}");
+        let longer = exact(&track, initial, config.v_max, DEFAULT_HORIZON, alphas[car]);
+        assert!(gap(step.input, input(&longer, car, 0)) > 1e-5, "car {car}");
+    }
+}
