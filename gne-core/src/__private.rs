@@ -3,7 +3,7 @@
 //! reading and writing primal vectors by block. Kept here once instead of
 //! in every expansion. Not a public API: it changes with the macro.
 
-use crate::game::GameError;
+use crate::game::{GameError, SharedPenalty};
 
 /// A variable block: `(offset in x, first stage, end stage)`.
 pub type Block = (usize, usize, usize);
@@ -259,6 +259,60 @@ fn check_stages(found: usize, block: Block, what: &str) -> Result<(), GameError>
             "{what} has {found} stages, the game expects {expected} (stages {}..{})",
             block.1, block.2
         )));
+    }
+    Ok(())
+}
+
+/// The penalty of a `shared soft(..)` row with weight `weight` (written
+/// `text` in the game).
+///
+/// # Errors
+/// [`GameError::InvalidParameter`] naming the weight if it is not finite
+/// and positive.
+pub fn penalty(exact: bool, weight: f64, text: &str) -> Result<SharedPenalty, GameError> {
+    let p = if exact {
+        SharedPenalty::Exact { weight }
+    } else {
+        SharedPenalty::Quadratic { weight }
+    };
+    p.validate().map_err(|_| GameError::InvalidParameter {
+        name: text.to_owned(),
+        reason: format!("the penalty weight `{text}` is {weight}; give a finite positive number"),
+    })?;
+    Ok(p)
+}
+
+/// Writes `penalty` at shared row `*row` and moves to the next row.
+///
+/// # Errors
+/// [`GameError::LengthMismatch`] if `out` has fewer rows than the game.
+pub fn push_penalty(
+    out: &mut [SharedPenalty],
+    row: &mut usize,
+    penalty: SharedPenalty,
+) -> Result<(), GameError> {
+    let found = out.len();
+    let slot = out.get_mut(*row).ok_or(GameError::LengthMismatch {
+        what: "shared penalties (one per shared row)",
+        expected: *row + 1,
+        found,
+    })?;
+    *slot = penalty;
+    *row += 1;
+    Ok(())
+}
+
+/// `out` must have exactly the `rows` shared rows written.
+///
+/// # Errors
+/// [`GameError::LengthMismatch`] otherwise.
+pub fn check_penalty_rows(out: &[SharedPenalty], rows: usize) -> Result<(), GameError> {
+    if out.len() != rows {
+        return Err(GameError::LengthMismatch {
+            what: "shared penalties (one per shared row)",
+            expected: rows,
+            found: out.len(),
+        });
     }
     Ok(())
 }

@@ -182,14 +182,18 @@ impl Certificate {
 /// each player uses its own part.
 ///
 /// # Errors
-/// A solution that does not fit the game's current structure, bad extra
-/// starts, element or solver errors.
+/// [`GameError::Relaxed`] for a relaxed solution; a solution that does not
+/// fit the game's current structure, bad extra starts, element or solver
+/// errors.
 pub fn certify_solution<G: Game>(
     game: &G,
     solution: &GameSolution,
     settings: &CertificateSettings,
     extra_starts: &[Vec<f64>],
 ) -> Result<Certificate, GameError> {
+    if solution.is_relaxed() {
+        return Err(GameError::Relaxed);
+    }
     let structure = game.structure()?;
     structure.validate()?;
     if solution.players != structure.players || solution.sigma.len() != structure.num_shared() {

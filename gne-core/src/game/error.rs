@@ -86,6 +86,13 @@ pub enum GameError {
         /// The game's shape now.
         now: GameShape,
     },
+    /// A relaxed solution (a shared constraint as a penalty) was given where
+    /// an equilibrium of the game is needed.
+    #[error(
+        "the solution is relaxed (some shared constraint was a penalty), so it is no \
+         equilibrium of the game; certify a solve with hard shared constraints"
+    )]
+    Relaxed,
     /// The KKT system could not be built as an MCP.
     #[error("building the KKT system failed: {0}")]
     Mcp(#[from] McpError),

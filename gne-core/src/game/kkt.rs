@@ -26,7 +26,7 @@ use super::layout::NONE;
 
 use super::{
     ElementFailure, ElementKind, ElementSpec, Game, GameError, GameStructure, KktLayout,
-    SharedWeights,
+    SharedPenalty, SharedWeights,
 };
 
 /// A Hessian slot left out of the pattern because the element's spec
@@ -113,6 +113,22 @@ pub(crate) struct KktAssembly<K> {
     /// increasing order, each once): their Jacobian entries there were left
     /// out.
     probe_violations: Vec<usize>,
+    /// How each shared row of the game binds (by global shared row).
+    penalties: Vec<SharedPenalty>,
+    /// The sigma rows under a quadratic penalty, which add `sigma / w` to
+    /// their residual.
+    quadratic_rows: Vec<QuadraticRow>,
+}
+
+/// A sigma row `-s(x) + sigma / w` of a quadratically penalised shared row.
+#[derive(Debug, Clone, Copy)]
+struct QuadraticRow {
+    /// The row (and column) in `z`.
+    z: usize,
+    /// Its diagonal entry in the Jacobian's values.
+    diagonal: usize,
+    /// `1 / w`.
+    inverse_weight: f64,
 }
 
 /// The structural sparsity of one element, the union over the probe points:
@@ -437,9 +453,14 @@ impl<K: Clone> KktAssembly<K> {
             last_error_inputs: Vec::with_capacity(max_vars),
             probe_violations: Vec::new(),
             layout: Arc::new(layout),
+            penalties: Vec::new(),
+            quadratic_rows: Vec::new(),
         };
         asm.set_weights(weights)?;
         asm.set_fixed_primal(x_fixed)?;
+        let mut penalties = vec![SharedPenalty::Hard; asm.num_shared];
+        game.shared_penalties(&mut penalties)?;
+        asm.set_penalties(&penalties)?;
         Ok(asm)
     }
 
@@ -464,6 +485,8 @@ impl<K: Clone> KktAssembly<K> {
             last_error: None,
             last_error_inputs: Vec::new(),
             probe_violations: Vec::new(),
+            penalties: Vec::new(),
+            quadratic_rows: Vec::new(),
         }
     }
 
@@ -494,6 +517,53 @@ impl<K: Clone> KktAssembly<K> {
     pub(crate) fn update_bounds(&mut self, structure: &GameStructure<K>) {
         self.layout
             .write_bounds(structure, &mut self.lower, &mut self.upper);
+        self.apply_penalties();
+    }
+
+    /// How every shared row of the game binds from now on (one entry per
+    /// global shared row; rows outside this system are ignored).
+    pub(crate) fn set_penalties(&mut self, penalties: &[SharedPenalty]) -> Result<(), GameError> {
+        if penalties.len() != self.num_shared {
+            return Err(GameError::LengthMismatch {
+                what: "shared penalties (one per shared row)",
+                expected: self.num_shared,
+                found: penalties.len(),
+            });
+        }
+        for p in penalties {
+            p.validate()?;
+        }
+        self.penalties.clear();
+        self.penalties.extend_from_slice(penalties);
+        self.apply_penalties();
+        Ok(())
+    }
+
+    /// The penalties in force, by global shared row.
+    pub(crate) fn penalties(&self) -> &[SharedPenalty] {
+        &self.penalties
+    }
+
+    /// Sigma bounds and quadratic rows from `penalties`.
+    fn apply_penalties(&mut self) {
+        self.quadratic_rows.clear();
+        let first = self.layout.sigma_range().start;
+        for (k, &row) in self.layout.sigma_shared_rows().iter().enumerate() {
+            let z = first + k;
+            self.upper[z] = f64::INFINITY;
+            match self.penalties.get(row).copied().unwrap_or_default() {
+                SharedPenalty::Hard => {}
+                SharedPenalty::Exact { weight } => self.upper[z] = weight,
+                SharedPenalty::Quadratic { weight } => self.quadratic_rows.push(QuadraticRow {
+                    z,
+                    diagonal: self
+                        .pattern
+                        .position(z, z)
+                        .expect("every diagonal entry is in the pattern"),
+                    inverse_weight: 1.0 / weight,
+                }),
+            }
+        }
     }
 
     pub(crate) fn set_weights(&mut self, weights: &SharedWeights) -> Result<(), GameError> {
@@ -601,6 +671,12 @@ impl<K: Clone> KktAssembly<K> {
             }
             if outside_probe && let Err(at) = self.probe_violations.binary_search(&plan.element) {
                 self.probe_violations.insert(at, plan.element);
+            }
+        }
+        for row in &self.quadratic_rows {
+            f[row.z] += row.inverse_weight * z[row.z];
+            if let Some(j) = jac.as_deref_mut() {
+                j[row.diagonal] += row.inverse_weight;
             }
         }
         if self.last_error.is_some() {
@@ -986,6 +1062,21 @@ impl<'g, G: Game> KktSystem<'g, G> {
     /// Where everything lives in `z`.
     pub fn layout(&self) -> &KktLayout {
         &self.asm.layout
+    }
+
+    /// How each shared row of the game binds (by global shared row).
+    pub fn penalties(&self) -> &[SharedPenalty] {
+        self.asm.penalties()
+    }
+
+    /// Sets how each shared row binds, one entry per shared row of the game
+    /// (rows outside this system are ignored); the pattern does not change.
+    ///
+    /// # Errors
+    /// [`GameError::LengthMismatch`], or an invalid weight
+    /// ([`SharedPenalty::validate`]).
+    pub fn set_shared_penalties(&mut self, penalties: &[SharedPenalty]) -> Result<(), GameError> {
+        self.asm.set_penalties(penalties)
     }
 
     /// The layout, shared (for solutions, without a copy).

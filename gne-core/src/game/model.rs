@@ -246,6 +246,26 @@ pub trait Game {
         crate::game::copy_bounds(&structure.lower, &structure.upper, lower, upper)
     }
 
+    /// How each shared constraint row binds for the current parameters, one
+    /// entry per row (in the order of [`GameStructure::num_shared`]'s
+    /// count: shared elements in order, their outputs in order). A game can
+    /// declare rows soft (a penalty in its holders' costs, see
+    /// [`SharedPenalty`](crate::game::SharedPenalty)); a solution solved
+    /// with any soft row is [relaxed](crate::game::GameSolution::is_relaxed).
+    ///
+    /// The default: every row hard.
+    ///
+    /// # Errors
+    /// [`GameError::InvalidParameter`](crate::game::GameError::InvalidParameter)
+    /// for a parameter that makes a weight invalid.
+    fn shared_penalties(
+        &self,
+        out: &mut [crate::game::SharedPenalty],
+    ) -> Result<(), crate::game::GameError> {
+        out.fill(crate::game::SharedPenalty::Hard);
+        Ok(())
+    }
+
     /// Evaluates element `key` at `x_local`, the values of the element's
     /// variables in [`ElementSpec::vars`] order, to the requested order.
     ///

@@ -3,7 +3,7 @@
 
 use crate::element::{DerivativeOrder, ElementOutput, NonFiniteElement};
 
-use super::{Game, GameError, GameShape, GameStructure};
+use super::{Game, GameError, GameShape, GameStructure, SharedPenalty};
 
 impl<G: Game + ?Sized> Game for &G {
     type Key = G::Key;
@@ -18,6 +18,10 @@ impl<G: Game + ?Sized> Game for &G {
 
     fn bounds(&self, lower: &mut [f64], upper: &mut [f64]) -> Result<(), GameError> {
         (**self).bounds(lower, upper)
+    }
+
+    fn shared_penalties(&self, out: &mut [SharedPenalty]) -> Result<(), GameError> {
+        (**self).shared_penalties(out)
     }
 
     fn eval_element(

@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use crate::solver::SolveReport;
 
-use super::{KktLayout, PlayerLayout, SharedWeights, VariableBlock};
+use super::{KktLayout, PlayerLayout, SharedPenalty, SharedWeights, VariableBlock};
 
 /// A solved (or attempted) game: the MCP solver's report and, at its last
 /// iterate, the primal point, the multipliers, every player's actual shared
@@ -47,6 +47,9 @@ pub struct GameSolution {
     /// variables' values (`None` otherwise, or if the non-finite value came
     /// from the solver's own arithmetic).
     pub evaluation_failure: Option<ElementFailure>,
+    /// How each shared row bound in this solve (by shared row). With any
+    /// row soft the solution is [relaxed](GameSolution::is_relaxed).
+    pub shared_penalties: Vec<SharedPenalty>,
     #[serde(skip)]
     layout: Arc<KktLayout>,
 }
@@ -149,6 +152,7 @@ impl GameSolution {
                 .map(|p| shift(layout.player_lambda_range(p), lambda_start))
                 .collect(),
             evaluation_failure: None,
+            shared_penalties: Vec::new(),
             report,
             weights,
             x,
@@ -160,9 +164,19 @@ impl GameSolution {
         }
     }
 
-    /// Whether the MCP solver converged.
+    /// Whether the MCP solver converged. A relaxed solution
+    /// ([`GameSolution::is_relaxed`]) can be solved without being an
+    /// equilibrium of the game.
     pub fn is_solved(&self) -> bool {
         self.report.is_solved()
+    }
+
+    /// Whether some shared constraint was a penalty in this solve
+    /// ([`SharedPenalty`]): the point is then an equilibrium of the
+    /// penalised game at best, never reported as one of this game (a
+    /// certificate refuses it).
+    pub fn is_relaxed(&self) -> bool {
+        self.shared_penalties.iter().any(SharedPenalty::is_soft)
     }
 
     /// The full KKT vector `z` (use as a warm start with

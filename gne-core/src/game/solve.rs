@@ -8,8 +8,8 @@ use crate::solver::{IterationRecord, SolveStatus, Solver, SolverSettings};
 
 use super::kkt::KktAssembly;
 use super::{
-    Game, GameError, GameShape, GameSolution, GameStructure, KktSystem, SharedWeights,
-    validate_bounds,
+    Game, GameError, GameShape, GameSolution, GameStructure, KktSystem, SharedPenalty,
+    SharedWeights, validate_bounds,
 };
 
 /// Where a solve starts.
@@ -92,6 +92,8 @@ struct Cache<K> {
     /// Bounds being read after a parameter update, kept apart until valid.
     next_lower: Vec<f64>,
     next_upper: Vec<f64>,
+    /// The shared penalties in force, by shared row.
+    penalties: Vec<SharedPenalty>,
 }
 
 impl<K: Clone> Cache<K> {
@@ -115,7 +117,24 @@ impl<K: Clone> Cache<K> {
             dense,
             next_lower: Vec::new(),
             next_upper: Vec::new(),
+            penalties: Vec::new(),
         })
+    }
+
+    /// Re-reads the game's declared shared penalties, or puts `all` on
+    /// every shared row.
+    fn update_penalties<G: Game<Key = K>>(
+        &mut self,
+        game: &G,
+        all: Option<SharedPenalty>,
+    ) -> Result<(), GameError> {
+        self.penalties
+            .resize(self.structure.num_shared(), SharedPenalty::Hard);
+        match all {
+            Some(p) => self.penalties.fill(p),
+            None => game.shared_penalties(&mut self.penalties)?,
+        }
+        self.asm.set_penalties(&self.penalties)
     }
 
     /// Re-reads the game's bounds for its current parameters; on an error
@@ -152,6 +171,11 @@ pub struct GameSolver<G: Game> {
     /// The game's parameters may have changed since the cache last read
     /// its bounds.
     params_changed: bool,
+    /// Every shared row's penalty, instead of the game's own
+    /// ([`GameSolver::soften_shared`]).
+    shared_override: Option<SharedPenalty>,
+    /// The penalties in force must be re-read or re-set.
+    penalties_changed: bool,
     rebuilds: usize,
 }
 
@@ -169,6 +193,8 @@ impl<G: Game> GameSolver<G> {
             settings,
             cache: None,
             params_changed: false,
+            shared_override: None,
+            penalties_changed: false,
             rebuilds: 0,
         }
     }
@@ -263,6 +289,33 @@ impl<G: Game> GameSolver<G> {
         self.refresh()
     }
 
+    /// Puts `penalty` on every shared constraint from the next solve on:
+    /// a soft one, or [`SharedPenalty::Hard`] to make declared-soft rows
+    /// hard (`None`: as the game declares them, by default hard). The
+    /// compilation stays: a relaxed fallback is the same game with its
+    /// shared rows softened, and its solutions say so
+    /// ([`GameSolution::is_relaxed`]).
+    ///
+    /// # Errors
+    /// [`GameError::InvalidParameter`] for a weight that is not finite and
+    /// positive (nothing changes then).
+    pub fn soften_shared(&mut self, penalty: Option<SharedPenalty>) -> Result<(), GameError> {
+        if let Some(p) = penalty {
+            p.validate()?;
+        }
+        if self.shared_override != penalty {
+            self.shared_override = penalty;
+            self.penalties_changed = true;
+        }
+        Ok(())
+    }
+
+    /// The penalty [`GameSolver::soften_shared`] puts on every shared row,
+    /// if any.
+    pub fn shared_override(&self) -> Option<SharedPenalty> {
+        self.shared_override
+    }
+
     /// The settings.
     pub fn settings(&self) -> &GameSolverSettings {
         &self.settings
@@ -319,7 +372,9 @@ impl<G: Game> GameSolver<G> {
             )?);
             self.rebuilds += 1;
             self.params_changed = false;
-            return Ok(());
+            // The assembly read the game's own penalties.
+            self.penalties_changed = self.shared_override.is_some();
+            return self.refresh_penalties();
         };
         if self.params_changed {
             let now = self.game.shape()?;
@@ -331,6 +386,18 @@ impl<G: Game> GameSolver<G> {
             }
             cache.update_bounds(&self.game)?;
             self.params_changed = false;
+            // Declared penalties may read parameters.
+            self.penalties_changed |= self.shared_override.is_none();
+        }
+        self.refresh_penalties()
+    }
+
+    fn refresh_penalties(&mut self) -> Result<(), GameError> {
+        if self.penalties_changed
+            && let Some(cache) = self.cache.as_mut()
+        {
+            cache.update_penalties(&self.game, self.shared_override)?;
+            self.penalties_changed = false;
         }
         Ok(())
     }
@@ -385,9 +452,12 @@ impl<G: Game> GameSolver<G> {
             let shape = cache.shape.clone();
             // The structure built a cache before, so this cannot fail; if it
             // did, the old pattern (with its inexact entries) stays.
-            if let Ok(rebuilt) =
-                Cache::new(&self.game, structure, shape, &self.settings.solver, dense)
-            {
+            let rebuilt = Cache::new(&self.game, structure, shape, &self.settings.solver, dense)
+                .and_then(|mut c| {
+                    c.update_penalties(&self.game, self.shared_override)?;
+                    Ok(c)
+                });
+            if let Ok(rebuilt) = rebuilt {
                 cache = rebuilt;
                 self.rebuilds += 1;
                 let redo = result.as_ref().is_ok_and(|s| {
@@ -465,6 +535,7 @@ impl<G: Game> GameSolver<G> {
                 system.shared_layout(),
             );
             solution.evaluation_failure = failure;
+            solution.shared_penalties = system.penalties().to_vec();
             Ok(solution)
         })();
         cache.asm = system.into_assembly();

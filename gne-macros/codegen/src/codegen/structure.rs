@@ -46,6 +46,7 @@ pub fn game_impl(game: &Game) -> TokenStream {
         let text = p.to_string();
         quote!(.with(#text, &self.#p))
     });
+    let penalties = shared_penalties(game);
     quote! {
         /// Evaluates every simple bound statement into `__gne_bounds`.
         fn __gne_write_bounds(
@@ -85,6 +86,8 @@ pub fn game_impl(game: &Game) -> TokenStream {
                 ::core::result::Result::Ok(::gne_core::game::GameShape::new() #(#shape)*)
             }
 
+            #penalties
+
             fn bounds(&self, lower: &mut [f64], upper: &mut [f64]) -> ::core::result::Result<(), ::gne_core::game::GameError> {
                 let __gne_layout = __gne_layout(self)?;
                 ::gne_core::__private::check_bounds_len(lower, upper, __gne_layout.num_vars)?;
@@ -106,6 +109,44 @@ pub fn game_impl(game: &Game) -> TokenStream {
                     #(#arms)*
                 }
             }
+        }
+    }
+}
+
+/// `Game::shared_penalties` for a game with `shared soft(..)` blocks: every
+/// shared row in element order, soft or hard (nothing for a game without
+/// soft blocks: the default, all hard, is right).
+fn shared_penalties(game: &Game) -> TokenStream {
+    let shared = || game.elements.iter().filter(|t| t.kind == ElemKind::Shared);
+    if shared().all(|t| t.soft.is_none()) {
+        return quote!();
+    }
+    let rows = shared().map(|t| {
+        let m = t.outputs;
+        let penalty = match &t.soft {
+            None => quote!(::gne_core::game::SharedPenalty::Hard),
+            Some(s) => {
+                let (exact, weight, text) = (s.exact, &s.weight, &s.text);
+                quote!(::gne_core::__private::penalty(#exact, #weight, #text)?)
+            }
+        };
+        let body = quote! {
+            let __gne_penalty = #penalty;
+            for _ in 0..#m {
+                ::gne_core::__private::push_penalty(out, &mut __gne_row, __gne_penalty)?;
+            }
+        };
+        wrap_loops(game, &t.site, body)
+    });
+    quote! {
+        fn shared_penalties(
+            &self,
+            out: &mut [::gne_core::game::SharedPenalty],
+        ) -> ::core::result::Result<(), ::gne_core::game::GameError> {
+            let __gne_game = self;
+            let mut __gne_row: usize = 0;
+            #(#rows)*
+            ::gne_core::__private::check_penalty_rows(out, __gne_row)
         }
     }
 }

@@ -13,7 +13,7 @@ use super::scope::{Names, Resolved, Scope, source_text};
 use super::uses::{UsePiece, UseTable};
 use super::{
     BoundTarget, BoundTemplate, BoundValue, ElemKind, ElementTemplate, Game, Group, LinearPart,
-    LoopIr, Param, PlayerRef, PlayerValues, RefKey, Section, Site, StageRange, Var,
+    LoopIr, Param, PlayerRef, PlayerValues, RefKey, Section, Site, SoftPenalty, StageRange, Var,
 };
 use crate::diag::Errors;
 use crate::names::upper_snake;
@@ -50,6 +50,7 @@ pub fn lower(def: GameDef) -> syn::Result<Game> {
             group: Some(g),
             section: Section::Minimize,
             counter: 0,
+            soft: None,
         };
         walker.items(&player.costs, &mut Vec::new());
         walker.section = Section::SubjectTo;
@@ -73,8 +74,15 @@ pub fn lower(def: GameDef) -> syn::Result<Game> {
         group: None,
         section: Section::Shared,
         counter: 0,
+        soft: None,
     };
-    walker.items(&def.shared, &mut Vec::new());
+    for block in &def.shared {
+        walker.soft = block
+            .soft
+            .as_ref()
+            .and_then(|s| soft_penalty(s, walker.names, walker.errors));
+        walker.items(&block.items, &mut Vec::new());
+    }
     errors.finish()?;
     shape_params.append(&mut names.shape_params.take());
     drop(names);
@@ -429,6 +437,42 @@ struct Walker<'a, 'g> {
     group: Option<usize>,
     section: Section,
     counter: usize,
+    /// The penalty of the `shared soft(..)` block being walked.
+    soft: Option<SoftPenalty>,
+}
+
+/// `soft(kind = weight)` of a shared block: the weight checked to be a
+/// scalar expression of parameters.
+fn soft_penalty(
+    def: &crate::syntax::SoftDef,
+    names: &Names,
+    errors: &mut Errors,
+) -> Option<SoftPenalty> {
+    let scope = Scope::new(names, None, Section::Shared, Vec::new());
+    let mut an = Analyzer::new(&scope, errors, false);
+    let weight = an.value(&def.weight);
+    if weight.poisoned {
+        return None;
+    }
+    if weight.class == Class::Dual {
+        errors.at(
+            &def.weight,
+            "a penalty weight must not read decision variables: give a parameter expression",
+        );
+        return None;
+    }
+    if let Shape::Vector(n) = weight.shape {
+        errors.at(
+            &def.weight,
+            format!("a penalty weight is a number, not a vector of {n}"),
+        );
+        return None;
+    }
+    Some(SoftPenalty {
+        exact: def.kind == "exact",
+        weight: floatify(weight).tokens(),
+        text: source_text(&def.weight.to_token_stream()),
+    })
 }
 
 impl Walker<'_, '_> {
@@ -829,6 +873,19 @@ impl Walker<'_, '_> {
         fixed: Option<(&Out, &Expr)>,
         params: Vec<String>,
     ) {
+        if self.soft.is_some() {
+            // A bound is a box of the MCP, which has no penalty form.
+            let at = lower.or(upper).or(fixed).map(|(_, e)| e);
+            if let Some(at) = at {
+                self.errors.at(
+                    at,
+                    "this constraint of a `shared soft(..)` block bounds a single variable, \
+                     which makes it a box bound, and box bounds are always hard; move it to a \
+                     plain `shared { .. }` or a `subject_to` block",
+                );
+            }
+            return;
+        }
         let marker = var.bare.as_ref().expect("bare reference");
         let (key, piece) = uses.key_of_marker(marker).expect("recorded");
         let v = &self.names.groups[key.group].vars[key.var];
@@ -909,6 +966,7 @@ impl Walker<'_, '_> {
             check_duplicates: g.check_duplicates,
             runtime_components: g.runtime_components,
             linear,
+            soft: self.soft.clone(),
         });
     }
 }

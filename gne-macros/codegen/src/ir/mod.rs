@@ -266,6 +266,19 @@ pub struct ElementTemplate {
     /// `v` that `f` does not read: `v` is the last slot, and `body` computes
     /// only the nonlinear part `f` over the other slots.
     pub linear: Option<LinearPart>,
+    /// For a shared constraint of a `shared soft(..)` block: its penalty.
+    pub soft: Option<SoftPenalty>,
+}
+
+/// The penalty of a soft shared constraint.
+#[derive(Clone)]
+pub struct SoftPenalty {
+    /// `exact` (L1) rather than `quadratic`.
+    pub exact: bool,
+    /// The weight, an `f64` expression of parameters.
+    pub weight: TokenStream,
+    /// The weight as written.
+    pub text: String,
 }
 
 /// The linear part of a split element: its last slot (`L` local variables)

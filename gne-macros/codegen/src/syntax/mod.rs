@@ -23,8 +23,8 @@ pub struct GameDef {
     pub params: Vec<ParamDef>,
     /// Players (single and indexed), in order.
     pub players: Vec<PlayerDef>,
-    /// Items of all `shared { .. }` blocks, in order.
-    pub shared: Vec<Item>,
+    /// The `shared { .. }` blocks, in order.
+    pub shared: Vec<SharedBlock>,
     /// Span of the first `shared` keyword, if any.
     pub shared_span: Option<Span>,
 }
@@ -107,6 +107,22 @@ pub struct RangeDef {
     pub inclusive: bool,
     /// The whole range expression, for spans and messages.
     pub whole: Expr,
+}
+
+/// `shared { .. }` or `shared soft(quadratic = w) { .. }`.
+pub struct SharedBlock {
+    /// `soft(kind = weight)`: the block's constraints are penalties.
+    pub soft: Option<SoftDef>,
+    /// The constraints.
+    pub items: Vec<Item>,
+}
+
+/// `soft(quadratic = weight)` or `soft(exact = weight)`.
+pub struct SoftDef {
+    /// `quadratic` or `exact`.
+    pub kind: Ident,
+    /// The weight: an expression of parameters.
+    pub weight: Expr,
 }
 
 /// An item of a `minimize`, `subject_to` or `shared` block.

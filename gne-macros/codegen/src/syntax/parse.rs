@@ -5,8 +5,8 @@ use syn::parse::{Parse, ParseStream};
 use syn::{Attribute, Expr, Ident, LitInt, Token, braced, bracketed};
 
 use super::{
-    FixDecl, GameDef, Item, LoopDef, ParamDef, PlayerDef, PlayerIndexDef, RangeDef, VarDecl,
-    VarKeyword,
+    FixDecl, GameDef, Item, LoopDef, ParamDef, PlayerDef, PlayerIndexDef, RangeDef, SharedBlock,
+    SoftDef, VarDecl, VarKeyword,
 };
 
 mod kw {
@@ -14,6 +14,7 @@ mod kw {
     syn::custom_keyword!(player);
     syn::custom_keyword!(players);
     syn::custom_keyword!(shared);
+    syn::custom_keyword!(soft);
     syn::custom_keyword!(var);
     syn::custom_keyword!(state);
     syn::custom_keyword!(input);
@@ -64,9 +65,32 @@ impl Parse for GameDef {
             } else if content.peek(kw::shared) {
                 let kw: kw::shared = content.parse()?;
                 game.shared_span.get_or_insert(kw.span);
+                let soft = if content.peek(kw::soft) {
+                    content.parse::<kw::soft>()?;
+                    let args;
+                    syn::parenthesized!(args in content);
+                    let kind: Ident = args.parse()?;
+                    if kind != "quadratic" && kind != "exact" {
+                        return Err(syn::Error::new(
+                            kind.span(),
+                            format!(
+                                "unknown penalty `{kind}`: write `soft(quadratic = weight)` or \
+                                 `soft(exact = weight)`"
+                            ),
+                        ));
+                    }
+                    args.parse::<Token![=]>()?;
+                    let weight: Expr = args.parse()?;
+                    Some(SoftDef { kind, weight })
+                } else {
+                    None
+                };
                 let body;
                 braced!(body in content);
-                game.shared.extend(parse_items(&body)?);
+                game.shared.push(SharedBlock {
+                    soft,
+                    items: parse_items(&body)?,
+                });
             } else {
                 return Err(content.error(
                     "expected `params { .. }`, `player name { .. }`, \

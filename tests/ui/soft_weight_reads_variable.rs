@@ -1,0 +1,12 @@
+use gne_macros::game;
+
+game! {
+    pub struct G {
+        params { w: f64 }
+        player a { var x; minimize x * x; }
+        player b { var y; minimize y * y; }
+        shared soft(quadratic = w * a.x) { a.x + b.y <= 1.0; }
+    }
+}
+
+fn main() {}
