@@ -45,6 +45,10 @@ pub const L_R: f64 = 0.13;
 pub const GAME_DT: f64 = 0.1;
 /// RK4 sub-steps per control period in the closed-loop plant.
 pub const PLANT_SUBSTEPS: usize = 10;
+/// Bounds of the longitudinal acceleration (m/s^2).
+pub const ACCEL_LIMIT: f64 = 2.1;
+/// Bounds of the front steering angle (rad).
+pub const STEER_LIMIT: f64 = 0.436;
 
 /// Positions of the state and input components.
 pub mod index {

@@ -2,8 +2,8 @@
 //! the SVG backend writes text as `<text>` elements and lets the viewer pick
 //! the font, so labels render without any font file).
 //!
-//! Each figure is a plain data struct that a caller fills (a sweep, a study,
-//! a race) and renders with [`Figure::render_svg`] or [`Figure::write_svg`]:
+//! Each figure is a plain data struct that a caller fills and renders with
+//! [`Figure::render_svg`] or [`Figure::write_svg`]:
 //!
 //! - [`TrajectoryFigure`]: a track with the trajectories of both cars, one
 //!   colour per `alpha`;
@@ -15,6 +15,15 @@
 //!   the normalized solution marked;
 //! - [`ProfileFigure`]: speed and steering over the horizon for several
 //!   `alpha`.
+//!
+//! The domain modules (sweeps, races, studies) only return data; the
+//! functions here turn their results into figures:
+//! [`race_trajectory_figure`] (a [`RaceRecord`](crate::sim::RaceRecord)),
+//! [`monte_carlo_figure`] (a [`StudyResults`](crate::study::StudyResults)),
+//! [`win_rate_figure`] (a [`GridTable`](crate::study::GridTable)) and
+//! [`sweep_trajectory_figure`], [`sweep_cost_figure`],
+//! [`sweep_profile_figure`] and [`write_sweep_figures`] (a
+//! [`SweepReport`](crate::racing::sweep::SweepReport)).
 //!
 //! Colours: `alpha = 1` (the normalized GNE) is black; other `alpha` run from
 //! red (small: car 2 aggressive) to cyan (large: car 1 aggressive), as in the
@@ -39,6 +48,7 @@
 
 mod costs;
 mod profiles;
+mod results;
 mod style;
 mod track_figures;
 mod win_rate;
@@ -49,6 +59,10 @@ use thiserror::Error;
 
 pub use costs::{CostFigure, CostPoint};
 pub use profiles::{HorizonProfile, ProfileFigure};
+pub use results::{
+    monte_carlo_figure, race_trajectory_figure, sweep_cost_figure, sweep_profile_figure,
+    sweep_trajectory_figure, win_rate_figure, write_sweep_figures,
+};
 pub use style::{
     AXIS_COLOUR, AlphaColours, CENTERLINE_COLOUR, EDGE_COLOUR, LOSS_COLOUR, NORMALIZED_COLOUR,
     WIN_COLOUR, series_colour,

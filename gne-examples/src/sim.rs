@@ -34,9 +34,7 @@ mod lane_keeping;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::bicycle::{self, index};
-use crate::plot::{TrackOutline, TrajectoryFigure, TrajectoryLine};
-use crate::racing::game::{ACCEL_LIMIT, STEER_LIMIT};
+use crate::bicycle::{self, ACCEL_LIMIT, STEER_LIMIT, index};
 use crate::track::Track;
 
 pub use lane_keeping::LaneKeeping;
@@ -338,48 +336,6 @@ impl RaceRecord {
                 .collect()
         };
         [path(0), path(1)]
-    }
-
-    /// The race drawn on its track: both cars' paths, coloured by the
-    /// `alpha` each car solved with (`alphas[i]` for car index `i`). A
-    /// circuit is drawn whole; an open track from 1 m before the rearmost
-    /// start to 1 m past the furthest finish.
-    pub fn trajectory_figure(
-        &self,
-        track: &Track,
-        alphas: [f64; 2],
-        title: impl Into<String>,
-    ) -> TrajectoryFigure {
-        let outline = if track.is_closed() {
-            TrackOutline::whole(track)
-        } else {
-            let s = self
-                .states
-                .iter()
-                .flat_map(|j| [j[0][index::S], j[1][index::S]]);
-            let (lo, hi) = s.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
-                (lo.min(s), hi.max(s))
-            });
-            let samples = (((hi - lo + 2.0) / 0.02).ceil() as usize).clamp(2, 20_000);
-            TrackOutline::from_track(track, lo - 1.0, hi + 1.0, samples)
-        };
-        let [p0, p1] = self.paths();
-        TrajectoryFigure {
-            title: title.into(),
-            outline,
-            trajectories: vec![
-                TrajectoryLine {
-                    alpha: alphas[0],
-                    car: CAR_1,
-                    points: p0,
-                },
-                TrajectoryLine {
-                    alpha: alphas[1],
-                    car: CAR_2,
-                    points: p1,
-                },
-            ],
-        }
     }
 }
 

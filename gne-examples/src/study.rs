@@ -43,7 +43,6 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use thiserror::Error;
 
-use crate::plot::{MonteCarloFigure, MonteCarloPanel, StartPoint, TrackOutline};
 use crate::sim::{CarController, ControllerError, JointState, RaceRecord, SimError, run_race};
 use crate::stats::StatsError;
 
@@ -200,33 +199,6 @@ pub struct StudyResults {
     /// One line per scenario and race (index below `races`), sorted by
     /// scenario (in the configuration's order) then race index.
     pub races: Vec<RaceLine>,
-}
-
-impl StudyResults {
-    /// The paper's figure 4 from these races: one panel per scenario, each
-    /// race's ego start point green (win) or red (loss).
-    pub fn monte_carlo_figure(&self, config: &StudyConfig) -> MonteCarloFigure {
-        let ego = config.race.ego;
-        MonteCarloFigure {
-            outline: TrackOutline::whole(&config.track),
-            panels: config
-                .scenarios
-                .iter()
-                .map(|sc| MonteCarloPanel {
-                    title: format!("{} (ego alpha = {})", sc.name, sc.ego_alpha),
-                    starts: self
-                        .races
-                        .iter()
-                        .filter(|l| l.scenario == sc.name)
-                        .map(|l| StartPoint {
-                            position: [l.outcome.initial[ego][4], l.outcome.initial[ego][5]],
-                            win: l.outcome.ego_wins,
-                        })
-                        .collect(),
-                })
-                .collect(),
-        }
-    }
 }
 
 /// The lines kept for a study: scenarios of the configuration, indices

@@ -504,7 +504,7 @@ fn records_round_trip_through_json() {
 
 #[test]
 fn a_race_draws_as_a_trajectory_figure() {
-    use gne_examples::plot::Figure;
+    use gne_examples::plot::{Figure, race_trajectory_figure};
     let track = Track::straight();
     let initial = [
         initial_state(&track, 1.0, 0.2, 1.5),
@@ -517,7 +517,7 @@ fn a_race_draws_as_a_trajectory_figure() {
         [&mut constant(0.0, 0.0), &mut constant(1.0, 0.0)],
     )
     .unwrap();
-    let figure = record.trajectory_figure(&track, [1.0, 0.05], "straight race");
+    let figure = race_trajectory_figure(&record, &track, [1.0, 0.05], "straight race");
     assert_eq!(figure.trajectories.len(), 2);
     assert_eq!(figure.trajectories[1].alpha, 0.05);
     assert_eq!(figure.trajectories[1].car, CAR_2);

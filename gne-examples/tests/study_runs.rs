@@ -413,7 +413,7 @@ fn the_grid_pairs_every_cell_on_the_same_draws() {
         4
     );
     assert!(md.contains("alpha = 0.05"));
-    let figure = table.win_rate_figure();
+    let figure = gne_examples::plot::win_rate_figure(&table);
     assert_eq!(figure.series.len(), 2);
     assert_eq!(figure.series[1].points.len(), 3);
     let json = serde_json::to_string(&table).unwrap();
@@ -425,7 +425,7 @@ fn the_monte_carlo_figure_has_a_start_per_race_and_scenario() {
     let config = straight_config(7, 2);
     let calls = AtomicUsize::new(0);
     let results = run_study(&config, &lane_keepers(&calls), &RunOptions::default()).unwrap();
-    let figure = results.monte_carlo_figure(&config);
+    let figure = gne_examples::plot::monte_carlo_figure(&results, &config);
     assert_eq!(figure.panels.len(), 2);
     for (panel, summary) in figure.panels.iter().zip(&results.summary.scenarios) {
         assert_eq!(panel.starts.len(), 7);

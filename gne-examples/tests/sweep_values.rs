@@ -7,8 +7,8 @@
 
 use gne_core::game::SweepPass;
 use gne_core::solver::SolveStatus;
-use gne_examples::bicycle::rk4_step;
-use gne_examples::racing::game::{ACCEL_LIMIT, BETA_U, D_SAFE, DT, STEER_LIMIT};
+use gne_examples::bicycle::{ACCEL_LIMIT, STEER_LIMIT, rk4_step};
+use gne_examples::racing::game::{BETA_U, D_SAFE, DT};
 use gne_examples::racing::sweep::{SweepConfig, SweepPointReport, SweepTrack, run_sweep};
 use gne_examples::track::Track;
 

@@ -373,7 +373,7 @@ fn traj_s(solution: &GameSolution, car: usize, horizon: usize) -> f64 {
     b.index(horizon, 2).map_or(f64::NAN, |i| solution.x[i])
 }
 
-/// Figures of a sweep, like the paper's figures 2 and 3.
+/// The equilibria of a sweep, as the paper's figures 2 and 3 show them.
 impl SweepReport {
     /// One certified point per distinct `(alpha, branch)`, continuation
     /// passes first: the equilibria the figures show.
@@ -388,119 +388,5 @@ impl SweepReport {
             }
         }
         out
-    }
-
-    /// About `count` equilibria spread over the `alpha` range (every branch
-    /// represented), for the trajectory and profile figures.
-    fn representatives(&self, count: usize) -> Vec<&SweepPointReport> {
-        let all = self.equilibria();
-        let mut alphas: Vec<f64> = all.iter().map(|p| p.alpha).collect();
-        alphas.sort_by(f64::total_cmp);
-        alphas.dedup();
-        let step = (alphas.len() / count.max(1)).max(1);
-        let mut picked: Vec<f64> = alphas.iter().step_by(step).copied().collect();
-        if let Some(&last) = alphas.last()
-            && !picked.contains(&last)
-        {
-            picked.push(last);
-        }
-        all.into_iter()
-            .filter(|p| picked.contains(&p.alpha))
-            .collect()
-    }
-
-    fn track(&self) -> Track {
-        self.config.track.track()
-    }
-
-    /// Both cars' planned paths on the track, one colour per `alpha`.
-    pub fn trajectory_figure(&self) -> crate::plot::TrajectoryFigure {
-        use crate::plot::{TrackOutline, TrajectoryFigure, TrajectoryLine};
-        let track = self.track();
-        let reps = self.representatives(6);
-        let s_max = reps.iter().flat_map(|p| p.s_final).fold(1.0, f64::max);
-        TrajectoryFigure {
-            title: format!(
-                "{:?} track: equilibria for several alpha",
-                self.config.track
-            ),
-            outline: TrackOutline::from_track(&track, 0.0, s_max + 0.5, 200),
-            trajectories: reps
-                .iter()
-                .flat_map(|p| {
-                    (0..2).map(move |car| TrajectoryLine {
-                        alpha: p.alpha,
-                        car,
-                        points: p.trajectories.positions[car].clone(),
-                    })
-                })
-                .collect(),
-        }
-    }
-
-    /// Both costs against `alpha`, by branch, the normalized solution marked.
-    pub fn cost_figure(&self) -> crate::plot::CostFigure {
-        use crate::plot::{CostFigure, CostPoint};
-        let branches = self.branches();
-        let eq = self.equilibria();
-        CostFigure {
-            title: format!("{:?} track", self.config.track),
-            points: eq
-                .iter()
-                .map(|p| CostPoint {
-                    alpha: p.alpha,
-                    costs: p.cost,
-                    branch: branches.iter().position(|b| *b == p.branch).unwrap_or(0),
-                })
-                .collect(),
-            normalized: eq
-                .iter()
-                .find(|p| (p.alpha - 1.0).abs() < 1e-12)
-                .map(|p| p.cost),
-        }
-    }
-
-    /// Speed and steering over the horizon for several `alpha`.
-    pub fn profile_figure(&self) -> crate::plot::ProfileFigure {
-        use crate::plot::{HorizonProfile, ProfileFigure};
-        ProfileFigure {
-            title: format!("{:?} track", self.config.track),
-            dt: super::game::DT,
-            profiles: self
-                .representatives(6)
-                .iter()
-                .flat_map(|p| {
-                    (0..2).map(move |car| HorizonProfile {
-                        alpha: p.alpha,
-                        car,
-                        speed: p.trajectories.speed[car].clone(),
-                        steering: p.trajectories.steering[car].clone(),
-                    })
-                })
-                .collect(),
-        }
-    }
-
-    /// Writes the three figures as `{stem}.svg`, `{stem}-costs.svg` and
-    /// `{stem}-profiles.svg` next to `path` (whose extension is replaced).
-    ///
-    /// # Errors
-    /// [`crate::plot::PlotError`] if a figure cannot be drawn or written.
-    pub fn write_figures(
-        &self,
-        path: &std::path::Path,
-    ) -> Result<Vec<std::path::PathBuf>, crate::plot::PlotError> {
-        use crate::plot::Figure;
-        let stem = path.with_extension("");
-        let name = |suffix: &str| {
-            let mut p = stem.clone().into_os_string();
-            p.push(suffix);
-            std::path::PathBuf::from(p)
-        };
-        let paths = [name(".svg"), name("-costs.svg"), name("-profiles.svg")];
-        self.trajectory_figure().write_svg(&paths[0])?;
-        self.cost_figure().write_svg(&paths[1])?;
-        self.profile_figure().write_svg(&paths[2])?;
-        Ok(paths.to_vec())
     }
 }

@@ -11,7 +11,6 @@ use super::{
     ControllerFactory, PerCar, RunOptions, Scenario, StudyConfig, StudyError, paired_comparison,
     run_study,
 };
-use crate::plot::{WinRateFigure, WinRatePoint, WinRateSeries};
 
 /// The grid to run.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -172,30 +171,6 @@ impl GridTable {
             out.push('\n');
         }
         out
-    }
-
-    /// Win rate against `alpha`, one series per race length.
-    pub fn win_rate_figure(&self) -> WinRateFigure {
-        WinRateFigure {
-            title: format!("ego win rate ({} races per point)", self.races),
-            series: self
-                .race_lengths
-                .iter()
-                .map(|&length| WinRateSeries {
-                    label: format!("{length} s race"),
-                    points: self
-                        .cells
-                        .iter()
-                        .filter(|c| c.race_length == length)
-                        .map(|c| WinRatePoint {
-                            alpha: c.ego_alpha,
-                            rate: c.win_rate,
-                            ci95: c.ci95,
-                        })
-                        .collect(),
-                })
-                .collect(),
-        }
     }
 }
 

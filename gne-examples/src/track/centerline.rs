@@ -12,27 +12,7 @@
 //! exact arc or straight.
 
 use super::curvature::{CurvatureProfile, REACH_IN_WIDTHS};
-
-/// Knot spacing of the table for smoothing width `w`.
-pub(crate) fn knot_spacing(width: f64) -> f64 {
-    width / 8.0
-}
-
-/// `integral_0^len (cos, sin)(theta0 + k t) dt`, stable for `k len -> 0` and
-/// for negative `len`.
-pub(crate) fn constant_curvature_displacement(theta0: f64, k: f64, len: f64) -> [f64; 2] {
-    let x = k * len;
-    // (e^{ix} - 1) / (ix) = sin(x)/x + i (1 - cos x)/x
-    let (re, im) = if x.abs() < 1e-4 {
-        let x2 = x * x;
-        (1.0 - x2 / 6.0, x * (0.5 - x2 / 24.0))
-    } else {
-        let half = (0.5 * x).sin();
-        (x.sin() / x, 2.0 * half * half / x)
-    };
-    let (s, c) = theta0.sin_cos();
-    [len * (c * re - s * im), len * (s * re + c * im)]
-}
+use super::segment::{constant_curvature_displacement, knot_spacing};
 
 /// 5-point Gauss-Legendre nodes on [-1, 1] and weights.
 const GL_NODES: [f64; 5] = [

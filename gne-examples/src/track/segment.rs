@@ -285,8 +285,7 @@ pub(crate) fn validate(desc: &TrackDescription) -> Result<(), TrackError> {
             });
         }
     }
-    let knots = (length + 200.0 * desc.smoothing_width)
-        / super::centerline::knot_spacing(desc.smoothing_width);
+    let knots = (length + 200.0 * desc.smoothing_width) / knot_spacing(desc.smoothing_width);
     // Length and width are finite and positive here, so `knots` is a number.
     if knots > MAX_TABLE_KNOTS as f64 {
         return Err(TrackError::TableTooLarge {
@@ -297,12 +296,33 @@ pub(crate) fn validate(desc: &TrackDescription) -> Result<(), TrackError> {
     Ok(())
 }
 
+/// Knot spacing of the centerline table for smoothing width `w`.
+pub(crate) fn knot_spacing(width: f64) -> f64 {
+    width / 8.0
+}
+
+/// `integral_0^len (cos, sin)(theta0 + k t) dt`, stable for `k len -> 0` and
+/// for negative `len`.
+pub(crate) fn constant_curvature_displacement(theta0: f64, k: f64, len: f64) -> [f64; 2] {
+    let x = k * len;
+    // (e^{ix} - 1) / (ix) = sin(x)/x + i (1 - cos x)/x
+    let (re, im) = if x.abs() < 1e-4 {
+        let x2 = x * x;
+        (1.0 - x2 / 6.0, x * (0.5 - x2 / 24.0))
+    } else {
+        let half = (0.5 * x).sin();
+        (x.sin() / x, 2.0 * half * half / x)
+    };
+    let (s, c) = theta0.sin_cos();
+    [len * (c * re - s * im), len * (s * re + c * im)]
+}
+
 /// End point and total turning of the unsmoothed segments, in closed form.
 pub(crate) fn sharp_end(segments: &[Segment]) -> ([f64; 2], f64) {
     let (mut p, mut theta) = ([0.0, 0.0], 0.0);
     for seg in segments {
         let k = seg.curvature();
-        let chord = super::centerline::constant_curvature_displacement(theta, k, seg.length);
+        let chord = constant_curvature_displacement(theta, k, seg.length);
         p = [p[0] + chord[0], p[1] + chord[1]];
         theta += k * seg.length;
     }

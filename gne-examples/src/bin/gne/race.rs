@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use gne_examples::plot::Figure;
+use gne_examples::plot::{Figure, race_trajectory_figure};
 use gne_examples::racing::GameControllers;
 use gne_examples::study::{Scenario, StudyConfig, run_one};
 
@@ -49,9 +49,7 @@ pub fn race(args: &RaceArgs) -> Result<(), CliError> {
         let mut alphas = [config.opponent_alpha; 2];
         alphas[ego] = args.ego_alpha;
         let title = format!("race, seed {}, ego alpha {}", args.seed, args.ego_alpha);
-        record
-            .trajectory_figure(&config.track, alphas, title)
-            .write_svg(path)?;
+        race_trajectory_figure(&record, &config.track, alphas, title).write_svg(path)?;
     }
     emit(args.json, &record, || {
         let o = &record.outcome;

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use clap::Args;
 use gne_examples::games::{harker, three_cars};
-use gne_examples::plot::Figure;
+use gne_examples::plot::{Figure, monte_carlo_figure, race_trajectory_figure, write_sweep_figures};
 use gne_examples::racing::GameControllers;
 use gne_examples::racing::sweep::{SweepConfig, SweepReport, SweepTrack, run_sweep};
 use gne_examples::study::{RunOptions, Scenario, StudyConfig, run_one, run_study};
@@ -129,7 +129,7 @@ fn section_sweeps(report: &mut String, dir: &Path, count: usize) -> Result<(), C
         };
         let sweep = run_sweep(&config)?;
         let name = format!("sweep-{}", format!("{track:?}").to_lowercase());
-        sweep.write_figures(&dir.join(format!("{name}.svg")))?;
+        write_sweep_figures(&sweep, &dir.join(format!("{name}.svg")))?;
         write_json(dir, &format!("{name}.json"), &sweep)?;
         let solved = sweep
             .points
@@ -175,13 +175,13 @@ fn section_race(report: &mut String, dir: &Path, seed: u64) -> Result<(), CliErr
         ego_alpha: 0.05,
     }];
     let record = run_one(&config, 0, 0, &GameControllers::default())?;
-    record
-        .trajectory_figure(
-            &config.track,
-            [1.0, 0.05],
-            format!("example race, seed {seed}"),
-        )
-        .write_svg(&dir.join("race.svg"))?;
+    race_trajectory_figure(
+        &record,
+        &config.track,
+        [1.0, 0.05],
+        format!("example race, seed {seed}"),
+    )
+    .write_svg(&dir.join("race.svg"))?;
     write_json(dir, "race.json", &record)?;
     let o = &record.outcome;
     writeln!(
@@ -213,9 +213,7 @@ fn section_study(report: &mut String, dir: &Path, args: &ReproduceArgs) -> Resul
         progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
     };
     let results = run_study(&config, &GameControllers::default(), &options)?;
-    results
-        .monte_carlo_figure(&config)
-        .write_svg(&dir.join("study.svg"))?;
+    monte_carlo_figure(&results, &config).write_svg(&dir.join("study.svg"))?;
     write_json(dir, "study.json", &results.summary)?;
     writeln!(
         report,

@@ -5,7 +5,7 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use clap::Args;
-use gne_examples::plot::Figure;
+use gne_examples::plot::{Figure, monte_carlo_figure, win_rate_figure};
 use gne_examples::racing::GameControllers;
 use gne_examples::study::{GridConfig, RunOptions, StudyConfig, StudySummary, run_grid, run_study};
 
@@ -116,9 +116,7 @@ pub fn study(args: &StudyArgs) -> Result<(), CliError> {
     };
     let results = run_study(&config, &factory, &options(run.jobs, &run.out)?)?;
     if let Some(dir) = &run.out {
-        results
-            .monte_carlo_figure(&config)
-            .write_svg(&dir.join("study.svg"))?;
+        monte_carlo_figure(&results, &config).write_svg(&dir.join("study.svg"))?;
         let summary = serde_json::to_string_pretty(&results.summary)?;
         std::fs::write(dir.join("summary.json"), summary)?;
     }
@@ -135,9 +133,7 @@ pub fn grid(args: &GridArgs) -> Result<(), CliError> {
     };
     let table = run_grid(&grid, &factory, &options(run.jobs, &run.out)?)?;
     if let Some(dir) = &run.out {
-        table
-            .win_rate_figure()
-            .write_svg(&dir.join("study-grid.svg"))?;
+        win_rate_figure(&table).write_svg(&dir.join("study-grid.svg"))?;
         std::fs::write(dir.join("study-grid.md"), table.markdown())?;
         std::fs::write(
             dir.join("study-grid.json"),

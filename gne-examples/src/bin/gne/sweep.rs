@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use gne_examples::plot::write_sweep_figures;
 use gne_examples::racing::sweep::{SweepConfig, SweepTrack, run_sweep};
 
 use crate::output::{CliError, emit};
@@ -43,7 +44,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     };
     let report = run_sweep(&config)?;
     if let Some(path) = &args.plot {
-        for written in report.write_figures(path)? {
+        for written in write_sweep_figures(&report, path)? {
             eprintln!("wrote {}", written.display());
         }
     }
