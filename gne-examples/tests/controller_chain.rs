@@ -10,16 +10,21 @@
 //! "the game cannot be solved" claim against a bound worked out by hand.
 
 use gne_core::game::{
-    CertificateSettings, GameSolution, GameSolver, SharedWeights, Start, certify_solution,
+    CertificateSettings, GameSolution, GameSolver, SharedPenalty, SharedWeights, Start,
+    certify_point, certify_solution,
 };
-use gne_examples::bicycle::{L_F, L_R, initial_state, rk4_step, simulate};
-use gne_examples::racing::game::{ACCEL_LIMIT, D_SAFE, DEFAULT_HORIZON, DT, STEER_LIMIT};
+use gne_examples::bicycle::{
+    ACCEL_LIMIT, L_F, L_R, STEER_LIMIT, initial_state, rk4_step, simulate,
+};
+use gne_examples::racing::game::{D_SAFE, DEFAULT_HORIZON, DT};
 use gne_examples::racing::plan::zero_input_rollout;
 use gne_examples::racing::sweep::qualitative_initial_states;
-use gne_examples::racing::{GameController, GameControllers, RacingGame, RelaxedRacingGame};
+use gne_examples::racing::{GameController, GameControllers, RELAXED_PENALTY, RacingGame};
 use gne_examples::sim::{CarController, ControlStep, JointState, SolveOutcome};
 use gne_examples::study::{ControllerFactory, ControllerRequest, Scenario, StudyConfig};
 use gne_examples::track::Track;
+use gne_macros::game;
+use num_dual::DualNum;
 
 const V_MAX: [f64; 2] = [3.0, 3.0];
 const N: usize = 6;
@@ -38,22 +43,92 @@ fn exact(track: &Track, init: JointState, v_max: [f64; 2], n: usize, alpha: f64)
     solver.solve(&weights, Start::Primal(&rollout)).unwrap()
 }
 
-/// The relaxed game (collision as a penalty, normalized weights) at `init`.
+/// `max(0, d_safe^2 - |p1 - p2|^2)^2`: the squared violation of the
+/// collision constraint between two states.
+fn collision_violation<D: DualNum<Primitive = f64> + Copy>(
+    x1: &[D; 6],
+    x2: &[D; 6],
+    d_safe: f64,
+) -> D {
+    let (dx, dy) = (x1[4] - x2[4], x1[5] - x2[5]);
+    let gap = -(dx * dx + dy * dy) + d_safe * d_safe;
+    if gap.re() > 0.0 { gap * gap } else { D::zero() }
+}
+
+game! {
+    /// The relaxed racing game written out by hand, as the controller's
+    /// fallback was before it became the racing game with softened shared
+    /// rows: the collision violation squared, times 1e3, in both cars'
+    /// costs. An independent statement of what `RELAXED_PENALTY` means.
+    struct PenaltyRacingGame {
+        params {
+            horizon: usize, dt: f64, beta_u: f64, d_safe: f64, penalty: f64,
+            v_max: [f64; 2], half_width: f64, accel_limit: f64, steer_limit: f64,
+            init: [[f64; 6]; 2], track: Track,
+        }
+        players car[i] for i in 0..2 {
+            state x: [6] over 0..=horizon, x[0] = init[i];
+            input u: [2] over 0..horizon;
+            minimize {
+                -x[horizon][2] + car[1 - i].x[horizon][2];
+                for k in 0..horizon { (u[k][0] * u[k][0] + u[k][1] * u[k][1]) * (beta_u / 2.0) }
+                for k in 1..=horizon { collision_violation(&car[0].x[k], &car[1].x[k], d_safe) * penalty }
+            }
+            subject_to {
+                for k in 0..horizon { x[k + 1] == rk4_step(&track, &x[k], &u[k], dt); }
+                for k in 0..horizon {
+                    -accel_limit <= u[k][0] <= accel_limit;
+                    -steer_limit <= u[k][1] <= steer_limit;
+                }
+                for k in 1..=horizon {
+                    0.0 <= x[k][0] <= v_max[i];
+                    -half_width <= x[k][3] <= half_width;
+                }
+            }
+        }
+    }
+}
+
+/// The hand-written penalty game at `init`.
+fn penalty_game(track: &Track, init: JointState, n: usize) -> PenaltyRacingGame {
+    let g = RacingGame::new(track.clone(), init, V_MAX, n);
+    PenaltyRacingGame {
+        horizon: g.horizon,
+        dt: g.dt,
+        beta_u: g.beta_u,
+        d_safe: g.d_safe,
+        penalty: 1.0e3,
+        v_max: g.v_max,
+        half_width: g.half_width,
+        accel_limit: g.accel_limit,
+        steer_limit: g.steer_limit,
+        init: g.init,
+        track: g.track,
+    }
+}
+
+/// The relaxed equilibrium at `init`: the racing game with its shared rows
+/// softened by `RELAXED_PENALTY` (normalized weights), solved from the
+/// zero-input rollout, and certified as a Nash equilibrium of the
+/// hand-written penalty game (each car's best response re-solved there).
 fn relaxed(track: &Track, init: JointState, n: usize) -> GameSolution {
-    let game = RelaxedRacingGame::relaxing(&RacingGame::new(track.clone(), init, V_MAX, n));
-    let mut solver = GameSolver::new(game);
-    let structure = solver.structure().unwrap().clone();
-    let rollout = zero_input_rollout(
-        &solver.game().model(),
-        &structure.blocks,
-        structure.num_vars(),
+    assert_eq!(RELAXED_PENALTY, SharedPenalty::Quadratic { weight: 2.0e3 });
+    let g = RacingGame::new(track.clone(), init, V_MAX, n);
+    let mut solver = GameSolver::new(g.clone());
+    solver.soften_shared(Some(RELAXED_PENALTY)).unwrap();
+    let s = solver.structure().unwrap().clone();
+    let rollout = zero_input_rollout(&g.model(), &s.blocks, s.num_vars());
+    let sol = solver
+        .solve(&SharedWeights::normalized(&s), Start::Primal(&rollout))
+        .unwrap();
+    assert!(sol.is_solved() && sol.is_relaxed());
+    let penalty = penalty_game(track, init, n);
+    let cert = certify_point(&penalty, &sol.x, &CertificateSettings::default(), &[]).unwrap();
+    assert!(
+        cert.certified,
+        "not an equilibrium of the penalty game: {cert:?}"
     );
-    solver
-        .solve(
-            &SharedWeights::normalized(&structure),
-            Start::Primal(&rollout),
-        )
-        .unwrap()
+    sol
 }
 
 /// Car `car`'s planned input at stage `k` of a solution.

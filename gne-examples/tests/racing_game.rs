@@ -3,14 +3,15 @@
 
 use gne_core::game::Game;
 use gne_core::game::{
-    CertificateSettings, GameSolver, KktSystem, SharedWeights, Start, certify_solution,
+    CertificateSettings, GameSolver, KktSystem, SharedPenalty, SharedWeights, Start,
+    certify_solution,
 };
 use gne_core::mcp::Mcp;
 use gne_core::solver::StepKind;
 use gne_examples::bicycle::{rk4_step, simulate};
 use gne_examples::racing::plan::{shifted_start, zero_input_rollout};
 use gne_examples::racing::sweep::qualitative_initial_states;
-use gne_examples::racing::{RacingGame, RelaxedRacingGame};
+use gne_examples::racing::{RELAXED_PENALTY, RacingGame};
 use gne_examples::track::Track;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -27,9 +28,14 @@ fn check_jacobian<G: gne_core::game::Game>(
     weights: &SharedWeights,
     seed: u64,
     base: &[f64],
+    soft: Option<SharedPenalty>,
 ) {
     let structure = g.structure().unwrap();
     let mut kkt = KktSystem::full(g, &structure, weights).unwrap();
+    if let Some(p) = soft {
+        kkt.set_shared_penalties(&vec![p; structure.num_shared()])
+            .unwrap();
+    }
     let n = kkt.dim();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut z = kkt.start_from_primal(base).unwrap();
@@ -74,10 +80,14 @@ fn kkt_jacobian_matches_finite_differences_on_straight_and_curve() {
         let structure = g.structure().unwrap();
         let x = zero_input_rollout(&g.model(), &structure.blocks, structure.num_vars());
         let weights = SharedWeights::per_player(&structure, &[1.0, 0.3]).unwrap();
-        check_jacobian(&g, &weights, seed, &x);
-        let relaxed = RelaxedRacingGame::relaxing(&g);
-        let rs = relaxed.structure().unwrap();
-        check_jacobian(&relaxed, &SharedWeights::normalized(&rs), seed, &x);
+        check_jacobian(&g, &weights, seed, &x, None);
+        check_jacobian(
+            &g,
+            &SharedWeights::normalized(&structure),
+            seed,
+            &x,
+            Some(RELAXED_PENALTY),
+        );
     }
 }
 

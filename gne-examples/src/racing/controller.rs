@@ -7,7 +7,7 @@ use std::time::Instant;
 use gne_core::game::{GameError, GameSolution, GameSolver, SharedWeights, Start, VariableBlock};
 use gne_core::solver::Restart;
 
-use super::game::{RacingGame, RelaxedRacingGame};
+use super::game::{RELAXED_PENALTY, RacingGame};
 use super::plan::{first_input, shift_primal, shifted_start, zero_input_rollout};
 use crate::sim::{CarController, ControlStep, ControllerError, JointState, SolveOutcome};
 
@@ -18,9 +18,9 @@ use crate::sim::{CarController, ControlStep, ControllerError, JointState, SolveO
 /// shifted multipliers too when the previous plan was an exact equilibrium;
 /// failing that, from the plan alone and from the zero-input rollout, the
 /// last with the solver's restarts.
-/// If all fail it solves the relaxed game ([`RelaxedRacingGame`], the
-/// collision constraint as a heavy penalty; from the plan, then the
-/// rollout) and reports
+/// If all fail it solves the relaxed game (the same game with the
+/// collision constraints as a heavy penalty, [`RELAXED_PENALTY`]; from the
+/// plan, then the rollout) and reports
 /// [`SolveOutcome::Relaxed`]; if that fails too it keeps the shifted plan and
 /// applies its first input — the next input of its last successful plan,
 /// zero if it never had one — and reports [`SolveOutcome::Failed`].
@@ -28,7 +28,9 @@ pub struct GameController {
     car: usize,
     weights: SharedWeights,
     exact: GameSolver<RacingGame>,
-    relaxed: GameSolver<RelaxedRacingGame>,
+    /// The same game with its shared rows softened (its own solver, so
+    /// that its pivot history stays apart from the exact game's).
+    relaxed: GameSolver<RacingGame>,
     blocks: Vec<VariableBlock>,
     num_vars: usize,
     /// The last exact solution, if the last period solved the exact game.
@@ -51,7 +53,8 @@ impl GameController {
                 reason: format!("the racing game has cars 0 and 1, not {car}"),
             });
         }
-        let relaxed = GameSolver::new(RelaxedRacingGame::relaxing(&game));
+        let mut relaxed = GameSolver::new(game.clone());
+        relaxed.soften_shared(Some(RELAXED_PENALTY))?;
         let mut exact = GameSolver::new(game);
         let structure = exact.structure()?.clone();
         let weights = SharedWeights::per_player(&structure, &[1.0, alpha])?;

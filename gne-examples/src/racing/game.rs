@@ -9,10 +9,11 @@
 //! `k = 1..N`, weighted by `A_i` (car 1 carries `sigma`, car 2 `alpha sigma`
 //! in the scalar case).
 
+use gne_core::game::SharedPenalty;
 use gne_macros::game;
-use num_dual::DualNum;
 
 use crate::bicycle::rk4_step;
+pub use crate::bicycle::{ACCEL_LIMIT, STEER_LIMIT};
 use crate::track::Track;
 
 /// Control period and game time step (s).
@@ -21,10 +22,6 @@ pub const DT: f64 = 0.1;
 pub const BETA_U: f64 = 0.1;
 /// Safety distance between the cars' centres at the stage instants (m).
 pub const D_SAFE: f64 = 0.4;
-/// Bounds of the longitudinal acceleration (m/s^2).
-pub const ACCEL_LIMIT: f64 = 2.1;
-/// Bounds of the front steering angle (rad).
-pub const STEER_LIMIT: f64 = 0.436;
 /// The default horizon.
 pub const DEFAULT_HORIZON: usize = 10;
 
@@ -32,6 +29,7 @@ game! {
     /// Two cars racing on a track: maximise your progress relative to the
     /// other car's over the horizon, with little input effort, without
     /// coming closer than `d_safe`.
+    #[derive(Clone)]
     pub struct RacingGame {
         params {
             /// Number of stages `N`.
@@ -84,96 +82,15 @@ game! {
     }
 }
 
-/// Heavy penalty weight of the relaxed game's collision violation.
-pub const RELAXED_PENALTY: f64 = 1.0e3;
-
-/// `max(0, d_safe^2 - |p1 - p2|^2)^2`: the squared violation of the collision
-/// constraint between two states (positions at indices 4 and 5). Continuously
-/// differentiable with a semismooth gradient, so the Newton method still
-/// applies.
-pub fn collision_violation<D: DualNum<Primitive = f64> + Copy>(
-    x1: &[D; 6],
-    x2: &[D; 6],
-    d_safe: f64,
-) -> D {
-    let (dx, dy) = (x1[4] - x2[4], x1[5] - x2[5]);
-    let gap = -(dx * dx + dy * dy) + d_safe * d_safe;
-    if gap.re() > 0.0 { gap * gap } else { D::zero() }
-}
-
-game! {
-    /// The racing game with the collision constraint replaced by a heavy
-    /// penalty in both cars' costs: the controller's fallback when the exact
-    /// game fails (typically once the cars are already closer than
-    /// `d_safe`). Its solutions are Nash equilibria of this relaxed game,
-    /// never equilibria of [`RacingGame`].
-    pub struct RelaxedRacingGame {
-        params {
-            /// Number of stages `N`.
-            horizon: usize,
-            /// Time step of one stage (s).
-            dt: f64,
-            /// Weight of the input effort.
-            beta_u: f64,
-            /// Safety distance (m).
-            d_safe: f64,
-            /// Weight of the squared collision violation in each cost.
-            penalty: f64,
-            /// Top speed of each car (m/s).
-            v_max: [f64; 2],
-            /// Half-width of the drivable corridor for the car's centre (m).
-            half_width: f64,
-            /// Acceleration limit (m/s^2), symmetric.
-            accel_limit: f64,
-            /// Steering limit (rad), symmetric.
-            steer_limit: f64,
-            /// Current state `[v, e_psi, s, e_y, X, Y]` of each car.
-            init: [[f64; 6]; 2],
-            /// The track.
-            track: Track,
-        }
-        players car[i] for i in 0..2 {
-            state x: [6] over 0..=horizon, x[0] = init[i];
-            input u: [2] over 0..horizon;
-            minimize {
-                -x[horizon][2] + car[1 - i].x[horizon][2];
-                for k in 0..horizon { (u[k][0] * u[k][0] + u[k][1] * u[k][1]) * (beta_u / 2.0) }
-                for k in 1..=horizon { collision_violation(&car[0].x[k], &car[1].x[k], d_safe) * penalty }
-            }
-            subject_to {
-                for k in 0..horizon { x[k + 1] == rk4_step(&track, &x[k], &u[k], dt); }
-                for k in 0..horizon {
-                    -accel_limit <= u[k][0] <= accel_limit;
-                    -steer_limit <= u[k][1] <= steer_limit;
-                }
-                for k in 1..=horizon {
-                    0.0 <= x[k][0] <= v_max[i];
-                    -half_width <= x[k][3] <= half_width;
-                }
-            }
-        }
-    }
-}
-
-impl RelaxedRacingGame {
-    /// The relaxed counterpart of `game`: same parameters, penalty
-    /// [`RELAXED_PENALTY`].
-    pub fn relaxing(game: &RacingGame) -> Self {
-        Self {
-            horizon: game.horizon,
-            dt: game.dt,
-            beta_u: game.beta_u,
-            d_safe: game.d_safe,
-            penalty: RELAXED_PENALTY,
-            v_max: game.v_max,
-            half_width: game.half_width,
-            accel_limit: game.accel_limit,
-            steer_limit: game.steer_limit,
-            init: game.init,
-            track: game.track.clone(),
-        }
-    }
-}
+/// The controller's relaxed fallback: the collision constraints as a
+/// quadratic penalty ([`GameSolver::soften_shared`]), solved with
+/// normalized weights, so that each car pays
+/// `1e3 * max(0, d_safe^2 - |p1 - p2|^2)^2` per stage instead. Its
+/// solutions are Nash equilibria of that penalised game, reported as
+/// relaxed, never as equilibria of [`RacingGame`].
+///
+/// [`GameSolver::soften_shared`]: gne_core::game::GameSolver::soften_shared
+pub const RELAXED_PENALTY: SharedPenalty = SharedPenalty::Quadratic { weight: 2.0e3 };
 
 impl RacingGame {
     /// The spec's game on `track` from the current states `init`, with top

@@ -9,4 +9,4 @@ pub mod sweep;
 
 pub use closed_loop::GameControllers;
 pub use controller::GameController;
-pub use game::{RacingGame, RelaxedRacingGame};
+pub use game::{RELAXED_PENALTY, RacingGame};

@@ -3,7 +3,7 @@
 
 use gne_core::game::{GameSolution, VariableBlock};
 
-use super::game::{RacingGame, RelaxedRacingGame};
+use super::game::RacingGame;
 use crate::bicycle::rk4_step;
 use crate::track::Track;
 
@@ -24,25 +24,19 @@ pub struct RacingModel<'a> {
     pub init: [[f64; 6]; 2],
 }
 
-macro_rules! impl_model {
-    ($game:ty) => {
-        impl $game {
-            /// The model data the starting points need.
-            pub fn model(&self) -> RacingModel<'_> {
-                RacingModel {
-                    track: &self.track,
-                    horizon: self.horizon,
-                    dt: self.dt,
-                    v_max: self.v_max,
-                    half_width: self.half_width,
-                    init: self.init,
-                }
-            }
+impl RacingGame {
+    /// The model data the starting points need.
+    pub fn model(&self) -> RacingModel<'_> {
+        RacingModel {
+            track: &self.track,
+            horizon: self.horizon,
+            dt: self.dt,
+            v_max: self.v_max,
+            half_width: self.half_width,
+            init: self.init,
         }
-    };
+    }
 }
-impl_model!(RacingGame);
-impl_model!(RelaxedRacingGame);
 
 impl RacingModel<'_> {
     /// Clips a state to the game's bounds on speed and lateral offset.
