@@ -44,6 +44,28 @@ fn constants_are_lifted_or_moved_right() {
     }
 }
 
+#[test]
+fn integers_next_to_floats_become_floats() {
+    let code = cost_bodies(quote! {
+        n * x;
+        x - n;
+        n - x;
+        dt * n * x;
+        -n * x;
+        1 / 2 * x;
+    });
+    for want in [
+        "[__gne_s0 * (__gne_game . n as f64)]",
+        "[__gne_s0 - (__gne_game . n as f64)]",
+        "[D :: from (__gne_game . n as f64) - __gne_s0]",
+        "[__gne_s0 * (__gne_game . dt * __gne_game . n as f64)]",
+        "[__gne_s0 * (- (__gne_game . n as f64))]",
+        "[__gne_s0 * (1.0 / 2.0)]",
+    ] {
+        assert!(code.contains(want), "missing `{want}` in\n{code}");
+    }
+}
+
 fn error_count(game: proc_macro2::TokenStream) -> Vec<String> {
     match gne_macros_codegen::try_expand(game) {
         Ok(_) => Vec::new(),
@@ -174,4 +196,59 @@ fn references_read_on_both_sides_or_at_runtime_components_stay_dual() {
             "ElementFn < 2usize , 1usize >",
         ]
     );
+}
+
+#[test]
+fn a_syntax_error_in_one_block_hides_no_other_error_and_causes_none() {
+    let errors = error_count(quote! {
+        struct G {
+            player car1 { var x; maximize x; }
+            player car2 { var x; minimize x * car1.x + car1.y; }
+            shared { car1.x <= car2.x; }
+            players car[i] for i in 0..n { var x; minimize x * x; }
+            shared { car2.x <= car[0].x + 1.0; car2.z <= 1.0; }
+        }
+    });
+    let expected = [
+        "expected `var`, `state`, `input`, `minimize` or `subject_to { .. }`",
+        "the number of indexed players must be a literal",
+        "player `car2` has no variable `z`",
+    ];
+    assert_eq!(errors.len(), expected.len(), "{errors:#?}");
+    for (e, want) in errors.iter().zip(expected) {
+        assert!(e.contains(want), "`{e}` should say `{want}`");
+    }
+    // Tokens that start no block are skipped up to the next block.
+    let errors = error_count(quote! {
+        struct G {
+            minimize x;
+            player q { var y; minimize y * z; }
+        }
+    });
+    assert_eq!(errors.len(), 2, "{errors:#?}");
+    assert!(
+        errors[0].contains("expected `params { .. }`"),
+        "{errors:#?}"
+    );
+    assert!(errors[1].contains("unknown name `z`"), "{errors:#?}");
+    // A broken `params` block: only the syntax errors (every statement may
+    // read a parameter), but those of all blocks.
+    let errors = error_count(quote! {
+        struct G {
+            params { dt f64 }
+            player p { var x: [n]; minimize x * dt; }
+            player q { var y; minimize y * y; }
+        }
+    });
+    assert_eq!(errors.len(), 2, "{errors:#?}");
+    assert!(errors[0].contains("expected `:`"), "{errors:#?}");
+    assert!(errors[1].contains("an integer literal"), "{errors:#?}");
+}
+
+#[test]
+fn a_game_needs_a_player() {
+    assert!(error_count(quote! {})[0].contains("an empty `game!`"));
+    let errors = error_count(quote! { struct G { params { a: f64 } } });
+    assert_eq!(errors.len(), 1, "{errors:#?}");
+    assert!(errors[0].contains("a game needs at least one player"));
 }

@@ -12,6 +12,10 @@
 //!   `D::from(c) - x`;
 //! - constant op constant: plain `f64` arithmetic.
 //!
+//! A known integer (loop variable, player index, integer parameter) next to
+//! a float or a dual is made an `f64` first (`k * x` is `x * (k as f64)`),
+//! see [`super::convert`].
+//!
 //! Function and method calls are left alone: their arguments are passed as
 //! written, and a call with a dual argument is taken to return a dual.
 
@@ -21,6 +25,7 @@ use syn::spanned::Spanned;
 use syn::visit_mut::VisitMut;
 use syn::{BinOp, Expr, UnOp};
 
+use super::convert::{float_literals, floatify, lift};
 use super::scope::{Resolved, Scope, source_text};
 use super::uses::{UsePiece, UseTable};
 use super::{PlayerRef, PlayerValues, RefKey, Section, ValueKind};
@@ -135,58 +140,6 @@ pub fn paren(e: Expr) -> Expr {
     })
 }
 
-/// Turns an unsuffixed integer literal into a float literal (`2` -> `2.0`).
-pub fn floatify(out: Out) -> Out {
-    if out.class != Class::IntLit {
-        return out;
-    }
-    fn convert(e: &Expr) -> Option<Expr> {
-        match e {
-            Expr::Lit(syn::ExprLit {
-                lit: syn::Lit::Int(i),
-                ..
-            }) => {
-                let f = syn::LitFloat::new(&format!("{}.0", i.base10_digits()), i.span());
-                Some(syn::parse_quote!(#f))
-            }
-            Expr::Unary(u) => {
-                let mut u = u.clone();
-                *u.expr = convert(&u.expr)?;
-                Some(Expr::Unary(u))
-            }
-            Expr::Paren(p) => {
-                let mut p = p.clone();
-                *p.expr = convert(&p.expr)?;
-                Some(Expr::Paren(p))
-            }
-            _ => None,
-        }
-    }
-    match convert(&out.expr) {
-        Some(expr) => Out {
-            expr,
-            class: Class::Float,
-            ..out
-        },
-        None => out,
-    }
-}
-
-/// `D::from(c)`, spanned at the constant.
-pub fn lift(out: Out) -> Out {
-    let out = floatify(out);
-    let span = out.expr.span();
-    let e = match &out.expr {
-        Expr::Paren(p) => &*p.expr,
-        e => e,
-    };
-    Out {
-        expr: verbatim(quote_spanned!(span=> D::from(#e))),
-        class: Class::Dual,
-        ..out
-    }
-}
-
 /// Combines two scalar operands with the dual/f64 rule of the module docs.
 pub fn arith(l: Out, op: BinOp, r: Out) -> Out {
     let binary = |l: Out, op: BinOp, r: Out, class: Class| {
@@ -207,12 +160,14 @@ pub fn arith(l: Out, op: BinOp, r: Out) -> Out {
         },
         (a, b) => {
             let (l, r) = match (a, b) {
-                (Class::IntLit, Class::Float) => (floatify(l), r),
-                (Class::Float, Class::IntLit) => (l, floatify(r)),
+                (Class::IntLit | Class::Int, Class::Float) => (floatify(l), r),
+                (Class::Float, Class::IntLit | Class::Int) => (l, floatify(r)),
                 _ => (l, r),
             };
             let class = match (l.class, r.class) {
                 (Class::Float, _) | (_, Class::Float) => Class::Float,
+                // Literal arithmetic stays literal: `1 / 2` next to a float is `1.0 / 2.0`.
+                (Class::IntLit, Class::IntLit) => Class::IntLit,
                 (Class::Int | Class::IntLit, Class::Int | Class::IntLit) => Class::Int,
                 _ => Class::Other,
             };
@@ -430,12 +385,16 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                 }
                 let n = elems.len();
                 let dual = elems.iter().any(|x| x.class == Class::Dual);
+                // Integers next to a float become floats; `[i, k]` stays as written.
+                let float = elems.iter().any(|x| x.class == Class::Float);
                 let mut arr = a.clone();
                 for (slot, x) in arr.elems.iter_mut().zip(elems) {
                     *slot = if dual && x.class != Class::Dual {
                         lift(x).expr
-                    } else {
+                    } else if float {
                         floatify(x).expr
+                    } else {
+                        float_literals(x).expr
                     };
                 }
                 let expr = Expr::Array(arr);
@@ -446,7 +405,7 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                 }
             }
             Expr::Repeat(r) => {
-                let inner = floatify(self.value(&r.expr));
+                let inner = float_literals(self.value(&r.expr));
                 if inner.poisoned {
                     return inner;
                 }
@@ -530,6 +489,15 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
         let l = self.value(&b.left);
         let r = self.value(&b.right);
         if l.poisoned || r.poisoned {
+            return Out::poisoned(e);
+        }
+        // `f64` and dual numbers have no `^`: it was meant as a power.
+        if matches!(b.op, BinOp::BitXor(_))
+            && [l.class, r.class]
+                .iter()
+                .any(|c| matches!(c, Class::Dual | Class::Float))
+        {
+            self.errors.at(b.op, xor_message(b));
             return Out::poisoned(e);
         }
         if !arithmetic {
@@ -645,6 +613,10 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                     Expr::Path(p) => {
                         let id = p.path.get_ident()?;
                         match self.scope.resolve(id) {
+                            // Its block's syntax error is the one to report.
+                            Resolved::Player(g) if self.scope.names.groups[g].broken => {
+                                return Some(Out::poisoned(e));
+                            }
                             Resolved::Player(g) => {
                                 if self.scope.names.groups[g].index.is_some() {
                                     let at = f.base.to_token_stream();
@@ -676,6 +648,10 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                         };
                         let id = p.path.get_ident()?;
                         match self.scope.resolve(id) {
+                            // Its block's syntax error is the one to report.
+                            Resolved::Player(g) if self.scope.names.groups[g].broken => {
+                                return Some(Out::poisoned(e));
+                            }
                             Resolved::Player(g) => {
                                 if self.scope.names.groups[g].index.is_none() {
                                     self.errors.at(
@@ -1025,6 +1001,45 @@ fn vector_arithmetic(side: &Expr, n: usize) -> String {
         "`{text}` is a vector of {n} components: arithmetic needs scalars; index a component \
          (e.g. `{text}[0]`) or pass the vector to a function"
     )
+}
+
+/// `x ^ 2` written for a power: the method to call instead, spelled with
+/// the user's operands when they are simple enough to be read that way.
+fn xor_message(b: &syn::ExprBinary) -> String {
+    let start = "`^` is bitwise xor in Rust, not a power";
+    let loose = |e: &Expr| matches!(e, Expr::Binary(_) | Expr::Unary(_) | Expr::Cast(_));
+    let base = source_text(&b.left.to_token_stream());
+    let exponent = source_text(&b.right.to_token_stream());
+    if loose(&b.left) || loose(&b.right) {
+        // `a * x ^ 2` is `(a * x) ^ 2`: spelling that back would mislead.
+        let grouped = |e: &Expr, text: &str| {
+            if loose(e) {
+                format!("({text})")
+            } else {
+                text.to_string()
+            }
+        };
+        return format!(
+            "{start}, and it binds more loosely than `*` and `+`: `{base} ^ {exponent}` is \
+             `{} ^ {}`; write a power as `x.powi(2)` (`powf` for a real exponent)",
+            grouped(&b.left, &base),
+            grouped(&b.right, &exponent),
+        );
+    }
+    match &*b.right {
+        Expr::Lit(syn::ExprLit {
+            lit: syn::Lit::Float(_),
+            ..
+        }) => format!("{start}: write `{base}.powf({exponent})`"),
+        Expr::Lit(syn::ExprLit {
+            lit: syn::Lit::Int(_),
+            ..
+        }) => format!("{start}: write `{base}.powi({exponent})` (`powf` for a real exponent)"),
+        _ => format!(
+            "{start}: write `{base}.powi(n)` for an integer power, `{base}.powf({exponent})` \
+             for a real one"
+        ),
+    }
 }
 
 /// The class and shape of a parameter value of kind `k`.

@@ -8,7 +8,9 @@ use quote::{ToTokens, quote, quote_spanned};
 use syn::spanned::Spanned;
 use syn::{BinOp, Expr, Ident};
 
-use super::expr::{Analyzer, Class, Out, Shape, arith, floatify, type_kind};
+use super::convert::floatify;
+use super::expr::{Analyzer, Class, Out, Shape, arith, type_kind};
+use super::own_reads::missing_own_read;
 use super::scope::{Names, Resolved, Scope, source_text};
 use super::uses::{UsePiece, UseTable};
 use super::{
@@ -23,8 +25,17 @@ use crate::syntax::{GameDef, Item, RelKind, Relation, split_relation};
 const RESERVED_CONSTS: [&str; 1] = ["NUM_PLAYERS"];
 
 /// Lowers a parsed game, reporting every error found.
-pub fn lower(def: GameDef) -> syn::Result<Game> {
+pub fn lower(mut def: GameDef) -> syn::Result<Game> {
     let mut errors = Errors::default();
+    std::mem::take(&mut def.errors)
+        .into_iter()
+        .for_each(|e| errors.push(e));
+    if def.players.is_empty() && errors.count() == 0 {
+        errors.at(
+            &def.name,
+            "a game needs at least one player: add `player name { var x; minimize <expression>; }`",
+        );
+    }
     let params = lower_params(&def, &mut errors);
     let mut groups = declare_groups(&def, &params, &mut errors);
     let (ranges, mut shape_params) = {
@@ -56,7 +67,7 @@ pub fn lower(def: GameDef) -> syn::Result<Game> {
         walker.section = Section::SubjectTo;
         walker.counter = 0;
         walker.items(&player.constraints, &mut Vec::new());
-        if player.costs.is_empty() {
+        if player.costs.is_empty() && !player.broken {
             errors.at(
                 &player.name,
                 format!(
@@ -212,7 +223,7 @@ fn declare_groups(def: &GameDef, params: &[Param], errors: &mut Errors) -> Vec<G
                 stages: None,
             });
         }
-        if vars.is_empty() && p.vars.is_empty() {
+        if vars.is_empty() && p.vars.is_empty() && !p.broken {
             errors.at(
                 &p.name,
                 format!("player `{name}` has no decision variables: declare some with `var`, `state` or `input`"),
@@ -224,6 +235,7 @@ fn declare_groups(def: &GameDef, params: &[Param], errors: &mut Errors) -> Vec<G
             index,
             first_player,
             vars,
+            broken: p.broken,
         });
         first_player += size;
     }
@@ -583,6 +595,10 @@ impl Walker<'_, '_> {
                 &rel.sides[0],
                 "this cost term reads no decision variable: it cannot change any choice",
             );
+            return;
+        }
+        if let Some(message) = missing_own_read(scope, &uses) {
+            self.errors.at(&rel.sides[0], message);
             return;
         }
         let e = out.tokens();

@@ -3,9 +3,11 @@
 //! validated. Code generation reads only this.
 
 pub mod affine;
+mod convert;
 mod expr;
 mod intexpr;
 mod lower;
+mod own_reads;
 mod ranges;
 mod scope;
 mod uses;
@@ -72,6 +74,9 @@ pub struct Group {
     pub first_player: usize,
     /// Decision variables, in declaration order.
     pub vars: Vec<Var>,
+    /// Its block had a syntax error (reported): references to it are not
+    /// checked, so that the one error does not cause others.
+    pub broken: bool,
 }
 
 impl Group {
@@ -179,6 +184,16 @@ pub enum PlayerValues {
     /// One value per enumerated environment of the player index and the
     /// constant-range loop variables.
     PerEnv(Vec<i64>),
+}
+
+impl PlayerValues {
+    /// The value in environment `env` (an index into the scope's environments).
+    pub fn at(&self, env: usize) -> i64 {
+        match self {
+            PlayerValues::Const(v) => *v,
+            PlayerValues::PerEnv(values) => values[env],
+        }
+    }
 }
 
 /// Which player of a group a reference reads.

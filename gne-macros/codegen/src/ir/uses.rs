@@ -117,6 +117,11 @@ impl UseTable {
         format_ident!("__gne_use_{}", self.uses.len() - 1, span = span)
     }
 
+    /// The (block, stage) references recorded so far.
+    pub fn keys(&self) -> &[RefKey] {
+        &self.keys
+    }
+
     /// The key of the use behind `marker`, if it is one.
     pub fn key_of_marker(&self, marker: &syn::Ident) -> Option<(&RefKey, &UsePiece)> {
         let u = self.uses.get(marker_index(marker)?)?;
@@ -312,7 +317,8 @@ fn coincidence(a: &PlayerValues, b: &PlayerValues) -> Option<Option<usize>> {
     }
 }
 
-fn describe_env(env: &Env) -> String {
+/// ` when i = 1, k = 0` (empty for the empty environment).
+pub fn describe_env(env: &Env) -> String {
     if env.is_empty() {
         return String::new();
     }

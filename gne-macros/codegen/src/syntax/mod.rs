@@ -27,6 +27,10 @@ pub struct GameDef {
     pub shared: Vec<SharedBlock>,
     /// Span of the first `shared` keyword, if any.
     pub shared_span: Option<Span>,
+    /// Syntax errors of blocks that could not be parsed (a broken player
+    /// block is in `players`, marked `broken`); the other blocks are still
+    /// checked, so that all errors are reported together.
+    pub errors: Vec<syn::Error>,
 }
 
 /// `name: Type` inside `params { .. }`.
@@ -53,6 +57,32 @@ pub struct PlayerDef {
     pub costs: Vec<Item>,
     /// Constraints of all `subject_to` blocks.
     pub constraints: Vec<Item>,
+    /// Its block had a syntax error (in [`GameDef::errors`]): only the name
+    /// is known, and nothing about the player is checked.
+    pub broken: bool,
+}
+
+impl PlayerDef {
+    /// A player with nothing declared yet.
+    pub fn new(name: Ident, index: Option<PlayerIndexDef>) -> Self {
+        PlayerDef {
+            name,
+            index,
+            vars: Vec::new(),
+            fixes: Vec::new(),
+            costs: Vec::new(),
+            constraints: Vec::new(),
+            broken: false,
+        }
+    }
+
+    /// A player whose block could not be parsed.
+    pub fn broken(name: Ident) -> Self {
+        PlayerDef {
+            broken: true,
+            ..PlayerDef::new(name, None)
+        }
+    }
 }
 
 /// The index of a group of players written once: `car[i] for i in 0..2`.
@@ -143,7 +173,8 @@ pub struct LoopDef {
     pub body: Vec<Item>,
 }
 
-/// Parses a `game!` body.
+/// Parses a `game!` body; the syntax errors of blocks are in
+/// [`GameDef::errors`], so that lowering can report them with its own.
 pub fn parse_game(input: TokenStream) -> syn::Result<GameDef> {
     syn::parse2(input)
 }

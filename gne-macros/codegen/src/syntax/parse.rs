@@ -1,6 +1,7 @@
 //! Parsing the structure of a game (sections, players, declarations, loops).
 
-use proc_macro2::{TokenStream, TokenTree};
+use proc_macro2::{Delimiter, Span, TokenStream, TokenTree};
+use syn::parse::discouraged::Speculative;
 use syn::parse::{Parse, ParseStream};
 use syn::{Attribute, Expr, Ident, LitInt, Token, braced, bracketed};
 
@@ -25,6 +26,13 @@ mod kw {
 
 impl Parse for GameDef {
     fn parse(input: ParseStream) -> syn::Result<Self> {
+        if input.is_empty() {
+            return Err(syn::Error::new(
+                Span::call_site(),
+                "an empty `game!`: a game is a struct with at least one player, as in \
+                 `game! { pub struct G { player p { var x; minimize x * x; } } }`",
+            ));
+        }
         let attrs = input.call(Attribute::parse_outer)?;
         let vis = input.parse()?;
         input.parse::<Token![struct]>()?;
@@ -36,75 +44,198 @@ impl Parse for GameDef {
         }
         let content;
         braced!(content in input);
-        let mut game = GameDef {
-            attrs,
-            vis,
-            name,
-            params: Vec::new(),
-            players: Vec::new(),
-            shared: Vec::new(),
-            shared_span: None,
+        let mut body = Body {
+            game: GameDef {
+                attrs,
+                vis,
+                name,
+                params: Vec::new(),
+                players: Vec::new(),
+                shared: Vec::new(),
+                shared_span: None,
+                errors: Vec::new(),
+            },
+            params_seen: false,
+            params_broken: false,
         };
-        let mut params_seen = false;
-        while !content.is_empty() {
-            if content.peek(kw::params) {
-                let kw: kw::params = content.parse()?;
-                if params_seen {
-                    return Err(syn::Error::new(
-                        kw.span,
-                        "a second `params` block: declare all parameters in one `params { .. }`",
-                    ));
-                }
-                params_seen = true;
-                let body;
-                braced!(body in content);
-                let list = body.parse_terminated(ParamDef::parse, Token![,])?;
-                game.params.extend(list);
-            } else if content.peek(kw::player) || content.peek(kw::players) {
-                game.players.push(content.parse()?);
-            } else if content.peek(kw::shared) {
-                let kw: kw::shared = content.parse()?;
-                game.shared_span.get_or_insert(kw.span);
-                let soft = if content.peek(kw::soft) {
-                    content.parse::<kw::soft>()?;
-                    let args;
-                    syn::parenthesized!(args in content);
-                    let kind: Ident = args.parse()?;
-                    if kind != "quadratic" && kind != "exact" {
-                        return Err(syn::Error::new(
-                            kind.span(),
-                            format!(
-                                "unknown penalty `{kind}`: write `soft(quadratic = weight)` or \
-                                 `soft(exact = weight)`"
-                            ),
-                        ));
-                    }
-                    args.parse::<Token![=]>()?;
-                    let weight: Expr = args.parse()?;
-                    Some(SoftDef { kind, weight })
-                } else {
-                    None
-                };
-                let body;
-                braced!(body in content);
-                game.shared.push(SharedBlock {
-                    soft,
-                    items: parse_items(&body)?,
-                });
-            } else {
-                return Err(content.error(
-                    "expected `params { .. }`, `player name { .. }`, \
-                     `players name[i] for i in 0..N { .. }` or `shared { .. }`",
-                ));
-            }
-        }
+        body.parse_blocks(&content)?;
         if !input.is_empty() {
             return Err(
                 input.error("unexpected tokens after the game struct: one game per `game!`")
             );
         }
-        Ok(game)
+        body.finish()
     }
+}
+
+/// The game being parsed block by block. A syntax error inside a block is
+/// recorded and parsing goes on with the next block, so that the errors of
+/// the other blocks are reported too.
+struct Body {
+    game: GameDef,
+    /// A `params` block was seen.
+    params_seen: bool,
+    /// A `params` block had a syntax error.
+    params_broken: bool,
+}
+
+impl Body {
+    /// Parses every block of the struct's body, recovering after a broken one.
+    fn parse_blocks(&mut self, content: ParseStream) -> syn::Result<()> {
+        while !content.is_empty() {
+            let attempt = content.fork();
+            match self.block(&attempt) {
+                Ok(()) => content.advance_to(&attempt),
+                Err(e) => {
+                    self.game.errors.push(e);
+                    skip_block(content)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// One `params`, `player`, `players` or `shared` block.
+    fn block(&mut self, input: ParseStream) -> syn::Result<()> {
+        if input.peek(kw::params) {
+            self.params(input)
+        } else if input.peek(kw::player) || input.peek(kw::players) {
+            self.player(input)
+        } else if input.peek(kw::shared) {
+            self.shared(input)
+        } else {
+            Err(input.error(
+                "expected `params { .. }`, `player name { .. }`, \
+                 `players name[i] for i in 0..N { .. }` or `shared { .. }`",
+            ))
+        }
+    }
+
+    fn params(&mut self, input: ParseStream) -> syn::Result<()> {
+        let kw: kw::params = input.parse()?;
+        if self.params_seen {
+            // Still parsed: its names are known to the rest of the game.
+            self.game.errors.push(syn::Error::new(
+                kw.span,
+                "a second `params` block: declare all parameters in one `params { .. }`",
+            ));
+        }
+        self.params_seen = true;
+        match param_list(input) {
+            Ok(list) => {
+                self.game.params.extend(list);
+                Ok(())
+            }
+            Err(e) => {
+                self.params_broken = true;
+                Err(e)
+            }
+        }
+    }
+
+    fn player(&mut self, input: ParseStream) -> syn::Result<()> {
+        if input.peek(kw::players) {
+            input.parse::<kw::players>()?;
+        } else {
+            input.parse::<kw::player>()?;
+        }
+        let name: Ident = input.parse()?;
+        match parse_player(input, name.clone()) {
+            Ok(player) => {
+                self.game.players.push(player);
+                Ok(())
+            }
+            Err(e) => {
+                // Known by name, so that other blocks' references to it
+                // are not reported as unknown.
+                self.game.players.push(PlayerDef::broken(name));
+                Err(e)
+            }
+        }
+    }
+
+    fn shared(&mut self, input: ParseStream) -> syn::Result<()> {
+        let kw: kw::shared = input.parse()?;
+        self.game.shared_span.get_or_insert(kw.span);
+        let soft = if input.peek(kw::soft) {
+            Some(self.soft(input)?)
+        } else {
+            None
+        };
+        let body;
+        braced!(body in input);
+        let items = parse_items(&body)?;
+        self.game.shared.push(SharedBlock { soft, items });
+        Ok(())
+    }
+
+    /// `soft(quadratic = weight)` or `soft(exact = weight)`.
+    fn soft(&mut self, input: ParseStream) -> syn::Result<SoftDef> {
+        input.parse::<kw::soft>()?;
+        let args;
+        syn::parenthesized!(args in input);
+        let kind: Ident = args.parse()?;
+        if kind != "quadratic" && kind != "exact" {
+            // Recorded, and the block still checked (as quadratic).
+            self.game.errors.push(syn::Error::new(
+                kind.span(),
+                format!(
+                    "unknown penalty `{kind}`: write `soft(quadratic = weight)` or \
+                     `soft(exact = weight)`"
+                ),
+            ));
+        }
+        args.parse::<Token![=]>().map_err(|e| {
+            syn::Error::new(
+                e.span(),
+                format!("expected `= weight`: write `soft({kind} = weight)`"),
+            )
+        })?;
+        let weight: Expr = args.parse()?;
+        Ok(SoftDef { kind, weight })
+    }
+
+    /// The game, or every syntax error if the parameters are not known:
+    /// every statement may read a parameter, so none can be checked.
+    fn finish(self) -> syn::Result<GameDef> {
+        if self.params_broken {
+            let mut errors = self.game.errors.into_iter();
+            let mut all = errors
+                .next()
+                .expect("a broken `params` block recorded its error");
+            errors.for_each(|e| all.combine(e));
+            return Err(all);
+        }
+        Ok(self.game)
+    }
+}
+
+/// Skips a broken block: its tokens up to and including its body `{ .. }`,
+/// or up to the next block's keyword if that comes first.
+fn skip_block(input: ParseStream) -> syn::Result<()> {
+    while !input.is_empty() {
+        let tt: TokenTree = input.parse()?;
+        let body = matches!(&tt, TokenTree::Group(g) if g.delimiter() == Delimiter::Brace);
+        if body || starts_block(input) {
+            break;
+        }
+    }
+    Ok(())
+}
+
+fn starts_block(input: ParseStream) -> bool {
+    input.peek(kw::params)
+        || input.peek(kw::player)
+        || input.peek(kw::players)
+        || input.peek(kw::shared)
+}
+
+/// `{ name: Type, .. }` of a `params` block.
+fn param_list(input: ParseStream) -> syn::Result<Vec<ParamDef>> {
+    let body;
+    braced!(body in input);
+    let list = body.parse_terminated(ParamDef::parse, Token![,])?;
+    Ok(list.into_iter().collect())
 }
 
 impl Parse for ParamDef {
@@ -117,57 +248,44 @@ impl Parse for ParamDef {
     }
 }
 
-impl Parse for PlayerDef {
-    fn parse(input: ParseStream) -> syn::Result<Self> {
-        if input.peek(kw::players) {
-            input.parse::<kw::players>()?;
-        } else {
-            input.parse::<kw::player>()?;
-        }
-        let name: Ident = input.parse()?;
-        let index = if input.peek(syn::token::Bracket) {
-            Some(parse_player_index(input)?)
-        } else {
-            None
-        };
-        let content;
-        braced!(content in input);
-        let mut player = PlayerDef {
-            name,
-            index,
-            vars: Vec::new(),
-            fixes: Vec::new(),
-            costs: Vec::new(),
-            constraints: Vec::new(),
-        };
-        while !content.is_empty() {
-            if content.peek(kw::var) || content.peek(kw::state) || content.peek(kw::input) {
-                parse_var_decl(&content, &mut player)?;
-            } else if content.peek(kw::minimize) {
-                content.parse::<kw::minimize>()?;
-                if content.peek(syn::token::Brace) {
-                    let body;
-                    braced!(body in content);
-                    player.costs.extend(parse_items(&body)?);
-                } else {
-                    let stmt = statement_tokens(&content)?;
-                    if stmt.is_empty() {
-                        return Err(content.error("expected a cost after `minimize`"));
-                    }
-                    player.costs.push(Item::Stmt(stmt));
-                }
-            } else if content.peek(kw::subject_to) {
-                content.parse::<kw::subject_to>()?;
+/// The rest of a player block after its name: `[i] for i in 0..N { .. }`
+/// or `{ .. }`.
+fn parse_player(input: ParseStream, name: Ident) -> syn::Result<PlayerDef> {
+    let index = if input.peek(syn::token::Bracket) {
+        Some(parse_player_index(input)?)
+    } else {
+        None
+    };
+    let content;
+    braced!(content in input);
+    let mut player = PlayerDef::new(name, index);
+    while !content.is_empty() {
+        if content.peek(kw::var) || content.peek(kw::state) || content.peek(kw::input) {
+            parse_var_decl(&content, &mut player)?;
+        } else if content.peek(kw::minimize) {
+            content.parse::<kw::minimize>()?;
+            if content.peek(syn::token::Brace) {
                 let body;
                 braced!(body in content);
-                player.constraints.extend(parse_items(&body)?);
+                player.costs.extend(parse_items(&body)?);
             } else {
-                return Err(content
-                    .error("expected `var`, `state`, `input`, `minimize` or `subject_to { .. }`"));
+                let stmt = statement_tokens(&content)?;
+                if stmt.is_empty() {
+                    return Err(content.error("expected a cost after `minimize`"));
+                }
+                player.costs.push(Item::Stmt(stmt));
             }
+        } else if content.peek(kw::subject_to) {
+            content.parse::<kw::subject_to>()?;
+            let body;
+            braced!(body in content);
+            player.constraints.extend(parse_items(&body)?);
+        } else {
+            return Err(content
+                .error("expected `var`, `state`, `input`, `minimize` or `subject_to { .. }`"));
         }
-        Ok(player)
     }
+    Ok(player)
 }
 
 /// `[i] for i in 0..N`

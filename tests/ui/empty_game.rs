@@ -1,0 +1,5 @@
+use gne_macros::game;
+
+game! {}
+
+fn main() {}
