@@ -61,7 +61,7 @@ fn shifted_instance(
         *state = simulate(&track, *state, u, 0.1, 10);
     }
     solver.game_mut().init = next;
-    let start = shifted_start(&solver.game().model(), &first);
+    let start = shifted_start(solver, &first).expect("shift");
     let check = solver.solve(weights, Start::Full(&start)).expect("solve");
     assert!(check.is_solved());
     start

@@ -56,7 +56,7 @@ fn main() -> Result<(), gne_core::game::GameError> {
                     *state = simulate(&game.track, *state, u, 0.1, 10);
                 }
                 solver.game_mut().init = next;
-                let start = shifted_start(&solver.game().model(), &cold);
+                let start = shifted_start(&mut solver, &cold)?;
                 let warm = solver.solve(&weights, Start::Full(&start))?;
                 print_counts(&format!("{name} N = 10 warm shifted"), &warm.report);
             }

@@ -12,3 +12,8 @@ pub mod sim;
 pub mod stats;
 pub mod study;
 pub mod track;
+
+/// The README's examples, compiled and run as doctests.
+#[doc = include_str!("../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeExamples;

@@ -141,7 +141,7 @@ fn shifted_start_moves_every_stage_one_earlier() {
         *s = simulate(&solver.game().track, *s, u(car, 0), 0.1, 10);
     }
     solver.game_mut().init = next;
-    let z = shifted_start(&solver.game().model(), &first);
+    let z = shifted_start(&mut solver, &first).unwrap();
     let layout = first.layout();
     for (car, next_state) in next.iter().enumerate() {
         let xb = first

@@ -3,9 +3,9 @@
 //! full structure says, and a `GameSolver` that keeps its compilation
 //! across parameter updates and refuses a new shape.
 
-use gne_core::game::{Game, GameError, GameSolver, SharedWeights, Start};
+use gne_core::game::{Game, GameError, GameSolver, KktRow, SharedWeights, Start};
 use gne_tests::features::Features;
-use gne_tests::racing::{Racing, Track};
+use gne_tests::racing::{Racing, RacingKey, Track};
 
 fn features() -> Features {
     Features {
@@ -192,4 +192,92 @@ fn a_bad_update_keeps_the_old_bounds_and_is_retried() {
     let x = features().structure().unwrap();
     let x = x.block("a", "x").unwrap();
     assert_eq!(upper[x.index(1, 2).unwrap()], 0.25);
+}
+
+/// The element with `key`, if the structure has it.
+fn element_of<K: PartialEq>(s: &gne_core::game::GameStructure<K>, key: &K) -> Option<usize> {
+    s.elements.iter().position(|e| &e.key == key)
+}
+
+#[test]
+fn a_shifted_start_moves_every_stage_and_multiplier_one_stage_on() {
+    let n = 5;
+    let mut solver = GameSolver::new(racing(n));
+    let s = solver.structure().unwrap().clone();
+    let w = SharedWeights::per_player(&s, &[1.0, 0.5]).unwrap();
+    let first = solver.solve(&w, Start::Cold).unwrap();
+    assert!(first.is_solved());
+    let z = solver.shifted_start(&first).unwrap();
+    let (old, layout) = (first.z(), first.layout());
+    // Every stage of every block takes the next stage's value; the last
+    // stage repeats.
+    for b in &s.blocks {
+        for k in b.stages.clone() {
+            for j in 0..b.dim {
+                let v = b.index(k, j).unwrap();
+                let from = b.index(k + 1, j).unwrap_or(v);
+                assert_eq!(
+                    z[layout.z_of_var(v).unwrap()],
+                    old[layout.z_of_var(from).unwrap()],
+                    "{}",
+                    s.describe_var(v)
+                );
+            }
+        }
+    }
+    // Multipliers: the dynamics of stage k take those of stage k + 1, the
+    // collision constraint at k those at k + 1, found by key here.
+    let mut row_of = std::collections::HashMap::new();
+    for r in layout.mu_range().start..layout.dim() {
+        let (e, c) = match layout.row(&s, r) {
+            KktRow::Equality {
+                element, output, ..
+            }
+            | KktRow::Inequality {
+                element, output, ..
+            }
+            | KktRow::Shared {
+                element, output, ..
+            } => (element, output),
+            KktRow::Stationarity { .. } => unreachable!("after the primal rows"),
+        };
+        row_of.insert((e, c), r);
+    }
+    let mut checked = 0;
+    for (e, el) in s.elements.iter().enumerate() {
+        let next = match el.key {
+            RacingKey::CarSubjectTo0 { i, k } if k + 1 < n => {
+                element_of(&s, &RacingKey::CarSubjectTo0 { i, k: k + 1 })
+            }
+            RacingKey::Shared0 { k } if k < n => element_of(&s, &RacingKey::Shared0 { k: k + 1 }),
+            _ => Some(e),
+        };
+        let next = next.expect("the next stage's element exists");
+        for c in 0..el.outputs {
+            if let Some(&r) = row_of.get(&(e, c)) {
+                assert_eq!(z[r], old[row_of[&(next, c)]], "{}", el.label);
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(
+        checked,
+        2 * 6 * n + n,
+        "every dynamics and collision multiplier"
+    );
+    // From the shifted start, with the initial state where the plan said
+    // the cars would be, the solve is short.
+    let x1 = |car: usize| {
+        let b = first.block(&format!("car[{car}]"), "x").unwrap();
+        let s = b.stage(1).unwrap();
+        std::array::from_fn(|j| s[j])
+    };
+    solver.update_params(|g| g.init = [x1(0), x1(1)]).unwrap();
+    let warm = solver.solve(&w, Start::Shifted(&first)).unwrap();
+    assert!(warm.is_solved());
+    assert!(
+        warm.report.iterations <= 6,
+        "{} iterations",
+        warm.report.iterations
+    );
 }

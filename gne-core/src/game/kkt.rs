@@ -490,6 +490,11 @@ impl<K: Clone> KktAssembly<K> {
         }
     }
 
+    /// Where everything lives in `z`.
+    pub(crate) fn layout(&self) -> &KktLayout {
+        &self.layout
+    }
+
     /// The first element that failed in the last evaluation: its index, the
     /// output, and its variables' values there.
     pub(crate) fn last_failure(&self) -> Option<(usize, usize, &[f64])> {

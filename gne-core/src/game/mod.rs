@@ -91,6 +91,7 @@ pub mod model;
 mod penalty;
 mod reference;
 mod shape;
+mod shift;
 mod solution;
 mod solve;
 mod sweep;

@@ -7,13 +7,14 @@ use std::ops::ControlFlow;
 use crate::solver::{IterationRecord, SolveStatus, Solver, SolverSettings};
 
 use super::kkt::KktAssembly;
+use super::shift::StageShift;
 use super::{
     Game, GameError, GameShape, GameSolution, GameStructure, KktSystem, SharedPenalty,
     SharedWeights, validate_bounds,
 };
 
 /// Where a solve starts.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 pub enum Start<'a> {
     /// Primal variables at zero projected onto their bounds, multipliers zero.
     Cold,
@@ -23,6 +24,13 @@ pub enum Start<'a> {
     /// A full KKT vector `z` of the same structure, e.g.
     /// [`GameSolution::z`] of a previous solve.
     Full(&'a [f64]),
+    /// A previous solution of this game moved one stage earlier, for a
+    /// receding horizon: every staged variable takes its next stage's value
+    /// and every element's multipliers those of the element that reads the
+    /// next stage (the dynamics and shared constraints of stage `k + 1`);
+    /// the last stage repeats, and fixed stages (an initial state) take
+    /// their new bounds. See [`GameSolver::shifted_start`].
+    Shifted(&'a GameSolution),
 }
 
 /// Settings of a [`GameSolver`].
@@ -94,6 +102,8 @@ struct Cache<K> {
     next_upper: Vec<f64>,
     /// The shared penalties in force, by shared row.
     penalties: Vec<SharedPenalty>,
+    /// Variables and elements one stage on (built at the first shifted start).
+    shift: Option<StageShift>,
 }
 
 impl<K: Clone> Cache<K> {
@@ -118,7 +128,27 @@ impl<K: Clone> Cache<K> {
             next_lower: Vec::new(),
             next_upper: Vec::new(),
             penalties: Vec::new(),
+            shift: None,
         })
+    }
+
+    /// `previous` (a solution of this shape) moved one stage earlier.
+    fn shifted(&mut self, previous: &GameSolution) -> Result<Vec<f64>, GameError> {
+        let layout = self.asm.layout();
+        let z = previous.z();
+        super::kkt::check_finite("shifted start z", z, layout.dim())?;
+        if previous.players != self.structure.players {
+            return Err(GameError::Structure(
+                "the solution to shift belongs to another game or shape; shift a solution of \
+                 this solver's game"
+                    .into(),
+            ));
+        }
+        let structure = &self.structure;
+        let shift = self.shift.get_or_insert_with(|| StageShift::new(structure));
+        let mut out = vec![0.0; z.len()];
+        shift.apply(layout, z, &mut out);
+        Ok(out)
     }
 
     /// Re-reads the game's declared shared penalties, or puts `all` on
@@ -316,6 +346,18 @@ impl<G: Game> GameSolver<G> {
         self.shared_override
     }
 
+    /// `previous` moved one stage earlier, as [`Start::Shifted`] uses it:
+    /// a full KKT vector to adjust before solving from it with
+    /// [`Start::Full`] (for instance its last state propagated with a
+    /// model instead of repeated).
+    ///
+    /// # Errors
+    /// As [`GameSolver::structure`]; a solution of another shape.
+    pub fn shifted_start(&mut self, previous: &GameSolution) -> Result<Vec<f64>, GameError> {
+        self.refresh()?;
+        self.cache.as_mut().expect("refreshed").shifted(previous)
+    }
+
     /// The settings.
     pub fn settings(&self) -> &GameSolverSettings {
         &self.settings
@@ -492,7 +534,9 @@ impl<G: Game> GameSolver<G> {
         let solver_settings = cache.solver.settings_mut();
         solver_settings.clone_from(&settings.solver);
         match (start, settings.full_start_active_set_steps) {
-            (Start::Full(_), Some(ratio)) => solver_settings.active_set_steps = Some(ratio),
+            (Start::Full(_) | Start::Shifted(_), Some(ratio)) => {
+                solver_settings.active_set_steps = Some(ratio);
+            }
             (Start::Primal(_) | Start::Cold, Some(ratio)) => {
                 if let Some(after) = settings.primal_start_active_set_after {
                     solver_settings.active_set_steps = Some(ratio);
@@ -501,6 +545,10 @@ impl<G: Game> GameSolver<G> {
             }
             _ => {}
         }
+        let shifted = match start {
+            Start::Shifted(previous) => Some(cache.shifted(previous)?),
+            _ => None,
+        };
         // Move the assembly into a system borrowing the game, and back.
         let asm = std::mem::replace(&mut cache.asm, KktAssembly::placeholder());
         let mut system = KktSystem::from_assembly(game, asm);
@@ -512,6 +560,7 @@ impl<G: Game> GameSolver<G> {
                     super::kkt::check_finite("full start z", z, system.layout().dim())?;
                     z.to_vec()
                 }
+                Start::Shifted(_) => shifted.expect("computed above"),
             };
             let report = cache
                 .solver

@@ -77,8 +77,12 @@ impl GameController {
 
     /// Solves the exact game, then the relaxed one; updates the plan.
     fn replan(&mut self, states: &JointState) -> Result<SolveOutcome, GameError> {
-        self.exact.game_mut().init = *states;
-        self.relaxed.game_mut().init = *states;
+        self.exact.update_params(|g| g.init = *states)?;
+        self.relaxed.update_params(|g| g.init = *states)?;
+        let full = match self.last_exact.take() {
+            Some(prev) => Some(shifted_start(&mut self.exact, &prev)?),
+            None => None,
+        };
         let model = self.exact.game().model();
         let warm = match &self.plan {
             Some(plan) => {
@@ -89,10 +93,6 @@ impl GameController {
             None => zero_input_rollout(&model, &self.blocks, self.num_vars),
         };
         let rollout = zero_input_rollout(&model, &self.blocks, self.num_vars);
-        let full = self
-            .last_exact
-            .take()
-            .map(|prev| shifted_start(&model, &prev));
         // The exact game from the shifted plan (with its multipliers when it
         // was an equilibrium), then from the plan alone, then from the
         // zero-input rollout: a Newton method that fails from one start

@@ -1,7 +1,7 @@
 //! Starting points of the racing game: the zero-input rollout (cold start)
 //! and a previous solution shifted by one stage (the closed-loop warm start).
 
-use gne_core::game::{GameSolution, VariableBlock};
+use gne_core::game::{GameError, GameSolution, GameSolver, VariableBlock};
 
 use super::game::RacingGame;
 use crate::bicycle::rk4_step;
@@ -167,19 +167,30 @@ pub fn first_input(blocks: &[VariableBlock], x: &[f64], car: usize) -> Option<[f
 }
 
 /// A previous exact solution shifted by one stage, as the full warm start
-/// (primal and multipliers) of the next period's exact game: the primal as
-/// in [`shift_primal`], each car's dynamics multipliers (six per stage) and
-/// the collision multipliers (one per stage) one stage earlier, the last
-/// stage repeating.
-pub fn shifted_start(model: &RacingModel<'_>, previous: &GameSolution) -> Vec<f64> {
-    let mut z = previous.z().to_vec();
-    let layout = previous.layout();
-    shift_primal(model, &previous.blocks, &mut z[layout.primal_range()]);
+/// (primal and multipliers) of the next period's exact game: gne-core's
+/// receding-horizon shift ([`GameSolver::shifted_start`]: every stage and
+/// every element's multipliers one stage earlier, the last repeating), with
+/// each car's last state propagated with the model under its last input and
+/// stage 0 at the new initial state, as in [`shift_primal`].
+///
+/// # Errors
+/// As [`GameSolver::shifted_start`].
+pub fn shifted_start(
+    solver: &mut GameSolver<RacingGame>,
+    previous: &GameSolution,
+) -> Result<Vec<f64>, GameError> {
+    let mut z = solver.shifted_start(previous)?;
+    let model = solver.game().model();
+    let x = &mut z[previous.layout().primal_range()];
     for car in 0..2 {
-        shift_stages(&mut z[layout.player_mu_range(car)], 6);
+        let (xb, ub) = car_blocks(&previous.blocks, car);
+        let n = model.horizon;
+        let last_u: [f64; 2] = read_stage(x, ub, n - 1);
+        let last_x: [f64; 6] = read_stage(x, xb, n);
+        write_stage(x, xb, n, &model.step(car, &last_x, &last_u));
+        write_stage(x, xb, 0, &model.init[car]);
     }
-    shift_stages(&mut z[layout.sigma_range()], 1);
-    z
+    Ok(z)
 }
 
 /// Moves every stage of `values` (stages of `stride` entries) one stage
