@@ -104,6 +104,26 @@ pub struct RacingProfile {
     /// Players `car[0]` to `car[1]`.
     pub car: [RacingCarProfile; 2usize],
 }
+/// The multipliers of player `car`'s own constraints in [`Racing`] (`mu` of equalities, `lambda >= 0` of inequalities).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RacingCarMultipliers {
+    /// `x[k + 1] == rk4_step(&track, &x[k], &u[k], dt)`: one entry per element (its loops in order), 6 multipliers each.
+    pub subject_to_0: ::std::vec::Vec<[f64; 6usize]>,
+}
+/// The fictitious multipliers `sigma >= 0` of the shared constraints of [`Racing`]: player `i`'s own is `A_i sigma`.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RacingSharedMultipliers {
+    /// `(car[0].x[k][4] - car[1].x[k][4]).powi(2) + (car[0].x[k][5] - car[1].x[k][5]).powi(2) >= d_safe * d_safe`: one entry per element (its loops in order), one multiplier each.
+    pub shared_0: ::std::vec::Vec<f64>,
+}
+/// The multipliers of a solution of [`Racing`] (see `Racing::multipliers`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RacingMultipliers {
+    /// Each player's own constraints.
+    pub car: [RacingCarMultipliers; 2usize],
+    /// The shared constraints.
+    pub shared: RacingSharedMultipliers,
+}
 #[allow(
     unused_variables,
     unused_parens,
@@ -874,6 +894,91 @@ const _: () = {
                 )?;
             }
             ::core::result::Result::Ok(x)
+        }
+    }
+    impl Racing {
+        /// Reads the multipliers of `solution` (a solution of this game
+        /// for its current shape) statement by statement.
+        ///
+        /// # Errors
+        /// `GameError::Structure` if `solution` has another shape.
+        pub fn multipliers(
+            &self,
+            solution: &::gne_core::game::GameSolution,
+        ) -> ::core::result::Result<RacingMultipliers, ::gne_core::game::GameError> {
+            let __gne_game = self;
+            let mut __gne_m = <RacingMultipliers as ::core::default::Default>::default();
+            let mut __gne_e: usize = 0;
+            {
+                for i in 0..2usize {
+                    __gne_e += 1;
+                }
+            }
+            {
+                for i in 0..2usize {
+                    let __gne_lo: usize = 0;
+                    let __gne_hi: usize = __gne_game.horizon;
+                    for k in __gne_lo..__gne_hi {
+                        __gne_e += 1;
+                    }
+                }
+            }
+            {
+                for i in 0..2usize {
+                    let __gne_lo: usize = 0;
+                    let __gne_hi: usize = __gne_game.horizon;
+                    for k in __gne_lo..__gne_hi {
+                        __gne_m
+                            .car[i]
+                            .subject_to_0
+                            .push(
+                                ::gne_core::__private::element_multipliers::<
+                                    6usize,
+                                >(solution, __gne_e)?,
+                            );
+                        __gne_e += 1;
+                    }
+                }
+            }
+            {
+                let __gne_lo: usize = 1;
+                let __gne_hi: usize = __gne_game.horizon;
+                for k in __gne_lo..=__gne_hi {
+                    __gne_m
+                        .shared
+                        .shared_0
+                        .push(
+                            ::gne_core::__private::element_multipliers::<
+                                1,
+                            >(solution, __gne_e)?[0],
+                        );
+                    __gne_e += 1;
+                }
+            }
+            ::gne_core::__private::check_element_count(solution, __gne_e)?;
+            ::core::result::Result::Ok(__gne_m)
+        }
+    }
+    impl ::gne_core::game::TypedGame for Racing {
+        type Profile = RacingProfile;
+        type Multipliers = RacingMultipliers;
+        fn profile(
+            &self,
+            x: &[f64],
+        ) -> ::core::result::Result<RacingProfile, ::gne_core::game::GameError> {
+            Racing::profile(self, x)
+        }
+        fn primal(
+            &self,
+            profile: &RacingProfile,
+        ) -> ::core::result::Result<::std::vec::Vec<f64>, ::gne_core::game::GameError> {
+            Racing::primal(self, profile)
+        }
+        fn multipliers(
+            &self,
+            solution: &::gne_core::game::GameSolution,
+        ) -> ::core::result::Result<RacingMultipliers, ::gne_core::game::GameError> {
+            Racing::multipliers(self, solution)
         }
     }
 };

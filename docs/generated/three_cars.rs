@@ -92,6 +92,42 @@ pub struct ThreeCarsProfile {
     /// Player `car3`.
     pub car3: ThreeCarsCar3Profile,
 }
+/// The multipliers of player `car1`'s own constraints in [`ThreeCars`] (`mu` of equalities, `lambda >= 0` of inequalities).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ThreeCarsCar1Multipliers {
+    /// `x == x0[0] + v * dt`: one entry per element (its loops in order), one multiplier each.
+    pub subject_to_0: ::std::vec::Vec<f64>,
+}
+/// The multipliers of player `car2`'s own constraints in [`ThreeCars`] (`mu` of equalities, `lambda >= 0` of inequalities).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ThreeCarsCar2Multipliers {
+    /// `x == x0[1] + v * dt`: one entry per element (its loops in order), one multiplier each.
+    pub subject_to_0: ::std::vec::Vec<f64>,
+}
+/// The multipliers of player `car3`'s own constraints in [`ThreeCars`] (`mu` of equalities, `lambda >= 0` of inequalities).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ThreeCarsCar3Multipliers {
+    /// `x == x0[2] + v * dt`: one entry per element (its loops in order), one multiplier each.
+    pub subject_to_0: ::std::vec::Vec<f64>,
+}
+/// The fictitious multipliers `sigma >= 0` of the shared constraints of [`ThreeCars`]: player `i`'s own is `A_i sigma`.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ThreeCarsSharedMultipliers {
+    /// `car2.x <= car3.x`: one entry per element (its loops in order), one multiplier each.
+    pub shared_0: ::std::vec::Vec<f64>,
+}
+/// The multipliers of a solution of [`ThreeCars`] (see `ThreeCars::multipliers`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ThreeCarsMultipliers {
+    /// Player's own constraints.
+    pub car1: ThreeCarsCar1Multipliers,
+    /// Player's own constraints.
+    pub car2: ThreeCarsCar2Multipliers,
+    /// Player's own constraints.
+    pub car3: ThreeCarsCar3Multipliers,
+    /// The shared constraints.
+    pub shared: ThreeCarsSharedMultipliers,
+}
 #[allow(
     unused_variables,
     unused_parens,
@@ -767,6 +803,98 @@ const _: () = {
                 x[__gne_layout.g2_v1[__gne_p].0] = __gne_player.v;
             }
             ::core::result::Result::Ok(x)
+        }
+    }
+    impl ThreeCars {
+        /// Reads the multipliers of `solution` (a solution of this game
+        /// for its current shape) statement by statement.
+        ///
+        /// # Errors
+        /// `GameError::Structure` if `solution` has another shape.
+        pub fn multipliers(
+            &self,
+            solution: &::gne_core::game::GameSolution,
+        ) -> ::core::result::Result<ThreeCarsMultipliers, ::gne_core::game::GameError> {
+            let __gne_game = self;
+            let mut __gne_m = <ThreeCarsMultipliers as ::core::default::Default>::default();
+            let mut __gne_e: usize = 0;
+            {
+                __gne_e += 1;
+            }
+            {
+                __gne_m
+                    .car1
+                    .subject_to_0
+                    .push(
+                        ::gne_core::__private::element_multipliers::<
+                            1,
+                        >(solution, __gne_e)?[0],
+                    );
+                __gne_e += 1;
+            }
+            {
+                __gne_e += 1;
+            }
+            {
+                __gne_m
+                    .car2
+                    .subject_to_0
+                    .push(
+                        ::gne_core::__private::element_multipliers::<
+                            1,
+                        >(solution, __gne_e)?[0],
+                    );
+                __gne_e += 1;
+            }
+            {
+                __gne_e += 1;
+            }
+            {
+                __gne_m
+                    .car3
+                    .subject_to_0
+                    .push(
+                        ::gne_core::__private::element_multipliers::<
+                            1,
+                        >(solution, __gne_e)?[0],
+                    );
+                __gne_e += 1;
+            }
+            {
+                __gne_m
+                    .shared
+                    .shared_0
+                    .push(
+                        ::gne_core::__private::element_multipliers::<
+                            1,
+                        >(solution, __gne_e)?[0],
+                    );
+                __gne_e += 1;
+            }
+            ::gne_core::__private::check_element_count(solution, __gne_e)?;
+            ::core::result::Result::Ok(__gne_m)
+        }
+    }
+    impl ::gne_core::game::TypedGame for ThreeCars {
+        type Profile = ThreeCarsProfile;
+        type Multipliers = ThreeCarsMultipliers;
+        fn profile(
+            &self,
+            x: &[f64],
+        ) -> ::core::result::Result<ThreeCarsProfile, ::gne_core::game::GameError> {
+            ThreeCars::profile(self, x)
+        }
+        fn primal(
+            &self,
+            profile: &ThreeCarsProfile,
+        ) -> ::core::result::Result<::std::vec::Vec<f64>, ::gne_core::game::GameError> {
+            ThreeCars::primal(self, profile)
+        }
+        fn multipliers(
+            &self,
+            solution: &::gne_core::game::GameSolution,
+        ) -> ::core::result::Result<ThreeCarsMultipliers, ::gne_core::game::GameError> {
+            ThreeCars::multipliers(self, solution)
         }
     }
 };

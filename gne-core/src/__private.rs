@@ -3,7 +3,7 @@
 //! reading and writing primal vectors by block. Kept here once instead of
 //! in every expansion. Not a public API: it changes with the macro.
 
-use crate::game::{GameError, SharedPenalty};
+use crate::game::{GameError, GameSolution, SharedPenalty};
 
 /// A variable block: `(offset in x, first stage, end stage)`.
 pub type Block = (usize, usize, usize);
@@ -315,4 +315,45 @@ pub fn check_penalty_rows(out: &[SharedPenalty], rows: usize) -> Result<(), Game
         });
     }
     Ok(())
+}
+
+/// The `M` multipliers of element `element` in `solution` (zeros for an
+/// element without multipliers in its system; `sigma` for a shared one).
+///
+/// # Errors
+/// [`GameError::Structure`] if the solution has fewer elements.
+pub fn element_multipliers<const M: usize>(
+    solution: &GameSolution,
+    element: usize,
+) -> Result<[f64; M], GameError> {
+    let layout = solution.layout();
+    if element >= layout.num_elements() {
+        return Err(other_shape(layout.num_elements(), element + 1));
+    }
+    let first = layout.element_mult(element);
+    if first == crate::game::layout::NONE {
+        return Ok([0.0; M]);
+    }
+    let z = solution.z();
+    Ok(std::array::from_fn(|c| z[first + c]))
+}
+
+/// The game's statements made `elements` elements: the solution must have
+/// as many.
+///
+/// # Errors
+/// [`GameError::Structure`] otherwise.
+pub fn check_element_count(solution: &GameSolution, elements: usize) -> Result<(), GameError> {
+    let found = solution.layout().num_elements();
+    if found != elements {
+        return Err(other_shape(found, elements));
+    }
+    Ok(())
+}
+
+fn other_shape(found: usize, expected: usize) -> GameError {
+    GameError::Structure(format!(
+        "the solution has {found} elements, the game {expected} or more: read a solution with \
+         the game (and shape) it was solved for"
+    ))
 }

@@ -33,11 +33,7 @@ fn instance_on(
     let mut solver = GameSolver::new(RacingGame::new(track, init, V_MAX, n));
     let structure = solver.structure().expect("valid game").clone();
     let weights = SharedWeights::normalized(&structure);
-    let rollout = zero_input_rollout(
-        &solver.game().model(),
-        &structure.blocks,
-        structure.num_vars(),
-    );
+    let rollout = zero_input_rollout(solver.game()).expect("rollout");
     (solver, weights, rollout)
 }
 
@@ -57,7 +53,7 @@ fn shifted_instance(
     let track = game.track.clone();
     let mut next = game.init;
     for (car, state) in next.iter_mut().enumerate() {
-        let u = first_input(&first.blocks, &first.x, car).expect("inputs");
+        let u = first_input(game, &first.x, car).expect("inputs");
         *state = simulate(&track, *state, u, 0.1, 10);
     }
     solver.game_mut().init = next;

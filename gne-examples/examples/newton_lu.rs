@@ -34,8 +34,7 @@ fn main() {
         let mut gs = GameSolver::new(RacingGame::new(track, init, [2.85, 3.0], n));
         let structure = gs.structure().unwrap().clone();
         let weights = SharedWeights::normalized(&structure);
-        let rollout =
-            zero_input_rollout(&gs.game().model(), &structure.blocks, structure.num_vars());
+        let rollout = zero_input_rollout(gs.game()).unwrap();
         let mut system = gs.kkt_system(&weights).unwrap();
         let z0 = system.start_from_primal(&rollout).unwrap();
         let pattern = system.pattern().clone();

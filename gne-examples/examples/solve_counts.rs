@@ -40,11 +40,7 @@ fn main() -> Result<(), gne_core::game::GameError> {
             solver.settings_mut().solver.record_log = std::env::var_os("GNE_LOG").is_some();
             let structure = solver.structure()?.clone();
             let weights = SharedWeights::normalized(&structure);
-            let rollout = zero_input_rollout(
-                &solver.game().model(),
-                &structure.blocks,
-                structure.num_vars(),
-            );
+            let rollout = zero_input_rollout(solver.game())?;
             let cold = solver.solve(&weights, Start::Primal(&rollout))?;
             let name = if l_track { "L-track" } else { "straight" };
             print_counts(&format!("{name} N = {n} cold"), &cold.report);
@@ -52,7 +48,7 @@ fn main() -> Result<(), gne_core::game::GameError> {
                 let game = solver.game();
                 let mut next = game.init;
                 for (car, state) in next.iter_mut().enumerate() {
-                    let u = first_input(&cold.blocks, &cold.x, car).expect("inputs");
+                    let u = first_input(game, &cold.x, car).expect("inputs");
                     *state = simulate(&game.track, *state, u, 0.1, 10);
                 }
                 solver.game_mut().init = next;

@@ -183,11 +183,7 @@ fn first_input(
     let mut solver = GameSolver::new(game);
     let structure = solver.structure().unwrap().clone();
     let weights = SharedWeights::per_player(&structure, &[1.0, alpha]).unwrap();
-    let rollout = zero_input_rollout(
-        &solver.game().model(),
-        &structure.blocks,
-        structure.num_vars(),
-    );
+    let rollout = zero_input_rollout(solver.game()).unwrap();
     let s = solver.solve(&weights, Start::Primal(&rollout)).unwrap();
     if !s.is_solved() {
         return None;

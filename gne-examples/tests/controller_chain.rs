@@ -35,11 +35,7 @@ fn exact(track: &Track, init: JointState, v_max: [f64; 2], n: usize, alpha: f64)
     let mut solver = GameSolver::new(RacingGame::new(track.clone(), init, v_max, n));
     let structure = solver.structure().unwrap().clone();
     let weights = SharedWeights::per_player(&structure, &[1.0, alpha]).unwrap();
-    let rollout = zero_input_rollout(
-        &solver.game().model(),
-        &structure.blocks,
-        structure.num_vars(),
-    );
+    let rollout = zero_input_rollout(solver.game()).unwrap();
     solver.solve(&weights, Start::Primal(&rollout)).unwrap()
 }
 
@@ -117,7 +113,7 @@ fn relaxed(track: &Track, init: JointState, n: usize) -> GameSolution {
     let mut solver = GameSolver::new(g.clone());
     solver.soften_shared(Some(RELAXED_PENALTY)).unwrap();
     let s = solver.structure().unwrap().clone();
-    let rollout = zero_input_rollout(&g.model(), &s.blocks, s.num_vars());
+    let rollout = zero_input_rollout(&g).unwrap();
     let sol = solver
         .solve(&SharedWeights::normalized(&s), Start::Primal(&rollout))
         .unwrap();
@@ -227,11 +223,7 @@ fn the_exact_game_is_solved_first_and_from_the_plan_next_period() {
     assert!(own.is_solved(), "{:?}", own.report.status);
     // What we compare with is an equilibrium, and the collision constraint
     // is active in it (so alpha matters).
-    let rollout = zero_input_rollout(
-        &RacingGame::new(track.clone(), init, V_MAX, N).model(),
-        &own.blocks,
-        own.x.len(),
-    );
+    let rollout = zero_input_rollout(&RacingGame::new(track.clone(), init, V_MAX, N)).unwrap();
     let cert = certify_solution(
         &RacingGame::new(track.clone(), init, V_MAX, N),
         &own,

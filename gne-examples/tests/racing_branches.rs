@@ -17,23 +17,12 @@ fn both_curve_families_are_found_and_certified() {
     let init = qualitative_initial_states(&track);
     let game = RacingGame::new(track, init, [3.0, 3.0], 10);
     let structure = game.structure().unwrap();
-    let model = game.model();
-    let offset = 0.6 * model.half_width;
+    let offset = 0.6 * game.half_width;
     let seeds = [
-        lane_rollout(
-            &model,
-            &structure.blocks,
-            structure.num_vars(),
-            [-offset, offset],
-        ),
-        lane_rollout(
-            &model,
-            &structure.blocks,
-            structure.num_vars(),
-            [offset, -offset],
-        ),
+        lane_rollout(&game, [-offset, offset]).unwrap(),
+        lane_rollout(&game, [offset, -offset]).unwrap(),
     ];
-    let rollout = zero_input_rollout(&model, &structure.blocks, structure.num_vars());
+    let rollout = zero_input_rollout(&game).unwrap();
     let mut solver = GameSolver::new(game);
     let mut labels = Vec::new();
     // Which start leads where depends on the Newton path; over two alphas
@@ -56,7 +45,10 @@ fn both_curve_families_are_found_and_certified() {
         .unwrap();
         if cert.certified {
             labels.push((
-                branch_label(SweepTrack::Curve, &PlannedTrajectories::of(&s, 10)),
+                branch_label(
+                    SweepTrack::Curve,
+                    &PlannedTrajectories::of(solver.game(), &s).unwrap(),
+                ),
                 s.costs.clone(),
             ));
         }

@@ -78,7 +78,7 @@ fn kkt_jacobian_matches_finite_differences_on_straight_and_curve() {
     ] {
         let g = game(track, 4);
         let structure = g.structure().unwrap();
-        let x = zero_input_rollout(&g.model(), &structure.blocks, structure.num_vars());
+        let x = zero_input_rollout(&g).unwrap();
         let weights = SharedWeights::per_player(&structure, &[1.0, 0.3]).unwrap();
         check_jacobian(&g, &weights, seed, &x, None);
         check_jacobian(
@@ -95,7 +95,7 @@ fn kkt_jacobian_matches_finite_differences_on_straight_and_curve() {
 fn zero_input_rollout_follows_the_model_within_the_bounds() {
     let g = game(Track::curve(), 6);
     let structure = g.structure().unwrap();
-    let x = zero_input_rollout(&g.model(), &structure.blocks, structure.num_vars());
+    let x = zero_input_rollout(&g).unwrap();
     for car in 0..2 {
         let xb = structure
             .blocks
@@ -119,11 +119,7 @@ fn shifted_start_moves_every_stage_one_earlier() {
     let mut solver = GameSolver::new(game(Track::straight(), 6));
     let structure = solver.structure().unwrap().clone();
     let weights = SharedWeights::normalized(&structure);
-    let x0 = zero_input_rollout(
-        &solver.game().model(),
-        &structure.blocks,
-        structure.num_vars(),
-    );
+    let x0 = zero_input_rollout(solver.game()).unwrap();
     let first = solver.solve(&weights, Start::Primal(&x0)).unwrap();
     assert!(first.is_solved(), "{:?}", first.report.status);
     // New initial states: one plant period under each car's first input.
@@ -206,11 +202,7 @@ fn shifted_start_moves_every_stage_one_earlier() {
 fn straight_equilibria_are_certified_and_aggressiveness_pays() {
     let mut solver = GameSolver::new(game(Track::straight(), 10));
     let structure = solver.structure().unwrap().clone();
-    let x0 = zero_input_rollout(
-        &solver.game().model(),
-        &structure.blocks,
-        structure.num_vars(),
-    );
+    let x0 = zero_input_rollout(solver.game()).unwrap();
     let mut costs = Vec::new();
     let mut z = None::<Vec<f64>>;
     for alpha in [0.1, 1.0, 10.0] {
@@ -254,11 +246,7 @@ fn cold_l_track_solves_across_a_join_converge() {
     ];
     let mut solver = GameSolver::new(RacingGame::new(track, init, [2.85, 3.0], 10));
     let structure = solver.structure().unwrap().clone();
-    let rollout = zero_input_rollout(
-        &solver.game().model(),
-        &structure.blocks,
-        structure.num_vars(),
-    );
+    let rollout = zero_input_rollout(solver.game()).unwrap();
     for alpha in [0.2, 1.0, 5.0] {
         let weights = SharedWeights::per_player(&structure, &[1.0, alpha]).unwrap();
         let s = solver.solve(&weights, Start::Primal(&rollout)).unwrap();
@@ -273,11 +261,7 @@ fn a_cold_solve_tries_active_set_steps_only_after_the_merit_fell_a_hundredfold()
     solver.settings_mut().solver.record_log = true;
     let structure = solver.structure().unwrap().clone();
     let weights = SharedWeights::normalized(&structure);
-    let x0 = zero_input_rollout(
-        &solver.game().model(),
-        &structure.blocks,
-        structure.num_vars(),
-    );
+    let x0 = zero_input_rollout(solver.game()).unwrap();
     let gated = solver.solve(&weights, Start::Primal(&x0)).unwrap();
     assert!(gated.is_solved());
     let log = &gated.report.log;

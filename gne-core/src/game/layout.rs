@@ -386,6 +386,11 @@ impl KktLayout {
         lower[self.lambda_start..].fill(0.0);
     }
 
+    /// Number of elements of the structure the layout was built from.
+    pub(crate) fn num_elements(&self) -> usize {
+        self.element_mult.len()
+    }
+
     pub(crate) fn element_mult(&self, element: usize) -> usize {
         self.element_mult[element]
     }

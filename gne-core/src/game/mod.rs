@@ -86,7 +86,7 @@ mod certificate;
 mod error;
 mod feasibility;
 mod kkt;
-mod layout;
+pub(crate) mod layout;
 pub mod model;
 mod penalty;
 mod reference;
@@ -106,7 +106,9 @@ pub use error::GameError;
 pub use feasibility::{Violation, constraint_violation};
 pub use kkt::KktSystem;
 pub use layout::{KktLayout, KktRow};
-pub use model::{ElementKind, ElementSpec, Game, GameStructure, PlayerLayout, VariableBlock};
+pub use model::{
+    ElementKind, ElementSpec, Game, GameStructure, PlayerLayout, TypedGame, VariableBlock,
+};
 pub use penalty::SharedPenalty;
 pub use shape::{GameShape, ShapeValue};
 pub use solution::{BlockValues, ElementFailure, GameSolution};

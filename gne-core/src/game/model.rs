@@ -279,3 +279,37 @@ pub trait Game {
         out: &mut ElementOutput,
     ) -> Result<(), NonFiniteElement>;
 }
+
+/// A game whose vectors read as typed values: its decision variables player
+/// by player and variable by variable (a *profile*), and its multipliers
+/// statement by statement. `game!` implements it; see its generated
+/// `{Game}Profile` and `{Game}Multipliers` types.
+pub trait TypedGame: Game {
+    /// Every player's decision variables.
+    type Profile;
+    /// Every constraint statement's multipliers.
+    type Multipliers;
+
+    /// Reads a primal vector `x`.
+    ///
+    /// # Errors
+    /// [`GameError::Structure`](crate::game::GameError::Structure) for a
+    /// vector of the wrong length; errors of the game's parameters.
+    fn profile(&self, x: &[f64]) -> Result<Self::Profile, crate::game::GameError>;
+
+    /// Writes a profile into a primal vector (an initial guess).
+    ///
+    /// # Errors
+    /// As [`TypedGame::profile`].
+    fn primal(&self, profile: &Self::Profile) -> Result<Vec<f64>, crate::game::GameError>;
+
+    /// Reads the multipliers of a solution of this game.
+    ///
+    /// # Errors
+    /// [`GameError::Structure`](crate::game::GameError::Structure) for a
+    /// solution of another shape.
+    fn multipliers(
+        &self,
+        solution: &crate::game::GameSolution,
+    ) -> Result<Self::Multipliers, crate::game::GameError>;
+}

@@ -171,6 +171,27 @@ impl GameSolution {
         self.report.is_solved()
     }
 
+    /// The solution's primal point as `game`'s typed profile (every
+    /// player's variables by name and stage).
+    ///
+    /// # Errors
+    /// As [`TypedGame::profile`](super::TypedGame::profile).
+    pub fn profile<G: super::TypedGame>(&self, game: &G) -> Result<G::Profile, super::GameError> {
+        game.profile(&self.x)
+    }
+
+    /// The solution's multipliers as `game`'s typed multipliers (every
+    /// constraint statement's, per player, and the shared `sigma`).
+    ///
+    /// # Errors
+    /// As [`TypedGame::multipliers`](super::TypedGame::multipliers).
+    pub fn multipliers<G: super::TypedGame>(
+        &self,
+        game: &G,
+    ) -> Result<G::Multipliers, super::GameError> {
+        game.multipliers(self)
+    }
+
     /// Whether some shared constraint was a penalty in this solve
     /// ([`SharedPenalty`]): the point is then an equilibrium of the
     /// penalised game at best, never reported as one of this game (a

@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-use gne_core::game::{GameError, GameSolution, GameSolver, SharedWeights, Start, VariableBlock};
+use gne_core::game::{GameError, GameSolution, GameSolver, SharedWeights, Start};
 use gne_core::solver::Restart;
 
 use super::game::{RELAXED_PENALTY, RacingGame};
@@ -31,8 +31,6 @@ pub struct GameController {
     /// The same game with its shared rows softened (its own solver, so
     /// that its pivot history stays apart from the exact game's).
     relaxed: GameSolver<RacingGame>,
-    blocks: Vec<VariableBlock>,
-    num_vars: usize,
     /// The last exact solution, if the last period solved the exact game.
     last_exact: Option<GameSolution>,
     /// The current plan's primal point, if the car ever had one.
@@ -56,23 +54,20 @@ impl GameController {
         let mut relaxed = GameSolver::new(game.clone());
         relaxed.soften_shared(Some(RELAXED_PENALTY))?;
         let mut exact = GameSolver::new(game);
-        let structure = exact.structure()?.clone();
-        let weights = SharedWeights::per_player(&structure, &[1.0, alpha])?;
+        let weights = SharedWeights::per_player(exact.structure()?, &[1.0, alpha])?;
         Ok(Self {
             car,
             weights,
             exact,
             relaxed,
-            num_vars: structure.num_vars(),
-            blocks: structure.blocks,
             last_exact: None,
             plan: None,
         })
     }
 
     /// This car's first input of primal plan `x`.
-    fn first_input(&self, x: &[f64]) -> [f64; 2] {
-        first_input(&self.blocks, x, self.car).unwrap_or([0.0, 0.0])
+    fn first_input(&self, x: &[f64]) -> Result<[f64; 2], GameError> {
+        first_input(self.exact.game(), x, self.car)
     }
 
     /// Solves the exact game, then the relaxed one; updates the plan.
@@ -83,16 +78,16 @@ impl GameController {
             Some(prev) => Some(shifted_start(&mut self.exact, &prev)?),
             None => None,
         };
-        let model = self.exact.game().model();
+        let game = self.exact.game();
+        let rollout = zero_input_rollout(game)?;
         let warm = match &self.plan {
             Some(plan) => {
                 let mut x = plan.clone();
-                shift_primal(&model, &self.blocks, &mut x);
+                shift_primal(game, &mut x)?;
                 x
             }
-            None => zero_input_rollout(&model, &self.blocks, self.num_vars),
+            None => rollout.clone(),
         };
-        let rollout = zero_input_rollout(&model, &self.blocks, self.num_vars);
         // The exact game from the shifted plan (with its multipliers when it
         // was an equilibrium), then from the plan alone, then from the
         // zero-input rollout: a Newton method that fails from one start
@@ -149,10 +144,10 @@ impl CarController for GameController {
     ) -> Result<ControlStep, ControllerError> {
         let began = Instant::now();
         let outcome = self.replan(states).map_err(ControllerError::new)?;
-        let input = self
-            .plan
-            .as_deref()
-            .map_or([0.0, 0.0], |x| self.first_input(x));
+        let input = match self.plan.as_deref() {
+            Some(x) => self.first_input(x).map_err(ControllerError::new)?,
+            None => [0.0, 0.0],
+        };
         Ok(ControlStep {
             input,
             outcome,

@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use gne_core::game::{
     CertificateSettings, GameError, GameSolution, GameSolver, SharedWeights, Start, SweepPass,
-    SweepSettings, VariableBlock, certify_solution, sweep,
+    SweepSettings, certify_solution, sweep,
 };
 
 use super::game::{DEFAULT_HORIZON, RacingGame};
@@ -184,37 +184,30 @@ impl SweepReport {
     }
 }
 
-fn block<'a>(blocks: &'a [VariableBlock], car: usize, name: &str) -> &'a VariableBlock {
-    blocks
-        .iter()
-        .find(|b| b.player == car && b.name == name)
-        .expect("the racing game declares x and u for every car")
-}
-
 impl PlannedTrajectories {
-    /// Both cars' planned trajectories in a racing game's solution.
-    pub fn of(solution: &GameSolution, horizon: usize) -> Self {
-        trajectories(solution, horizon)
-    }
-}
-
-fn trajectories(solution: &GameSolution, horizon: usize) -> PlannedTrajectories {
-    let series = |car: usize, name: &str, stages: std::ops::Range<usize>, j: usize| -> Vec<f64> {
-        let b = block(&solution.blocks, car, name);
-        stages
-            .filter_map(|k| b.index(k, j))
-            .map(|i| solution.x[i])
-            .collect()
-    };
-    let cars = |f: &dyn Fn(usize) -> Vec<f64>| [f(0), f(1)];
-    let xs = cars(&|c| series(c, "x", 0..horizon + 1, 4));
-    let ys = cars(&|c| series(c, "x", 0..horizon + 1, 5));
-    let zip = |c: usize| xs[c].iter().zip(&ys[c]).map(|(&x, &y)| [x, y]).collect();
-    PlannedTrajectories {
-        positions: [zip(0), zip(1)],
-        lateral: cars(&|c| series(c, "x", 0..horizon + 1, 3)),
-        speed: cars(&|c| series(c, "x", 0..horizon + 1, 0)),
-        steering: cars(&|c| series(c, "u", 0..horizon, 1)),
+    /// Both cars' planned trajectories in a solution of `game`.
+    ///
+    /// # Errors
+    /// As [`RacingGame::profile`] (a solution of another horizon).
+    pub fn of(game: &RacingGame, solution: &GameSolution) -> Result<Self, GameError> {
+        let plan = solution.profile(game)?;
+        let states = |f: fn(&[f64; 6]) -> f64| {
+            plan.car
+                .each_ref()
+                .map(|p| p.x.iter().map(f).collect::<Vec<f64>>())
+        };
+        Ok(Self {
+            positions: plan
+                .car
+                .each_ref()
+                .map(|p| p.x.iter().map(|x| [x[4], x[5]]).collect()),
+            lateral: states(|x| x[3]),
+            speed: states(|x| x[0]),
+            steering: plan
+                .car
+                .each_ref()
+                .map(|p| p.u.iter().map(|u| u[1]).collect()),
+        })
     }
 }
 
@@ -259,25 +252,15 @@ pub fn run_sweep(config: &SweepConfig) -> Result<SweepReport, GameError> {
     let init = qualitative_initial_states(&track);
     let mut solver = GameSolver::new(RacingGame::new(track, init, config.v_max, config.horizon));
     let structure = solver.structure()?.clone();
-    let model = solver.game().model();
-    let rollout = zero_input_rollout(&model, &structure.blocks, structure.num_vars());
+    let game = solver.game();
+    let rollout = zero_input_rollout(game)?;
     // Seeds of the continuation: the zero-input rollout, and lane-keeping
     // rollouts that put each car on the left (the inside of the curve).
-    let offset = 0.6 * model.half_width;
+    let offset = 0.6 * game.half_width;
     let seeds = [
         rollout.clone(),
-        lane_rollout(
-            &model,
-            &structure.blocks,
-            structure.num_vars(),
-            [-offset, offset],
-        ),
-        lane_rollout(
-            &model,
-            &structure.blocks,
-            structure.num_vars(),
-            [offset, -offset],
-        ),
+        lane_rollout(game, [-offset, offset])?,
+        lane_rollout(game, [offset, -offset])?,
     ];
     let weights: Vec<SharedWeights> = alphas
         .iter()
@@ -327,16 +310,16 @@ pub fn run_sweep(config: &SweepConfig) -> Result<SweepReport, GameError> {
                 Some(entry)
             }
         };
-        let traj = trajectories(&solution, config.horizon);
+        let traj = PlannedTrajectories::of(solver.game(), &solution)?;
         let branch = if solution.is_solved() {
             branch_label(config.track, &traj)
         } else {
             "unsolved".into()
         };
-        let s_final = [
-            traj_s(&solution, 0, config.horizon),
-            traj_s(&solution, 1, config.horizon),
-        ];
+        let s_final = solution
+            .profile(solver.game())?
+            .car
+            .map(|p| p.x.last().map_or(f64::NAN, |x| x[2]));
         points.push(SweepPointReport {
             alpha,
             branch,
@@ -366,11 +349,6 @@ fn same_point(a: &[f64], b: &[f64]) -> bool {
         && a.iter()
             .zip(b)
             .all(|(x, y)| (x - y).abs() <= 1e-6 * (1.0 + x.abs()))
-}
-
-fn traj_s(solution: &GameSolution, car: usize, horizon: usize) -> f64 {
-    let b = block(&solution.blocks, car, "x");
-    b.index(horizon, 2).map_or(f64::NAN, |i| solution.x[i])
 }
 
 /// The equilibria of a sweep, as the paper's figures 2 and 3 show them.

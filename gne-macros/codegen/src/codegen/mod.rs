@@ -11,6 +11,7 @@ mod eval;
 mod helpers;
 mod key;
 mod layout;
+mod multipliers;
 mod profile;
 mod structure;
 
@@ -25,6 +26,8 @@ pub fn generate(game: &Game) -> TokenStream {
     let def = game_struct(game);
     let key = key::key_enum(game);
     let profile_types = profile::profile_types(game);
+    let multiplier_types = multipliers::multiplier_types(game);
+    let typed = multipliers::multipliers_impl(game);
     let helpers = helpers::helpers(game);
     let layout = layout::layout(game);
     let elements = eval::element_structs(game);
@@ -34,6 +37,7 @@ pub fn generate(game: &Game) -> TokenStream {
         #def
         #key
         #profile_types
+        #multiplier_types
         #[allow(unused_variables, unused_parens, unused_braces, dead_code, non_camel_case_types, clippy::all)]
         const _: () = {
             #helpers
@@ -41,6 +45,7 @@ pub fn generate(game: &Game) -> TokenStream {
             #elements
             #game_impl
             #inherent
+            #typed
         };
     }
 }
