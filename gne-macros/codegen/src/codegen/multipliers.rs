@@ -87,7 +87,9 @@ pub fn multiplier_types(game: &Game) -> TokenStream {
         let (gname, pname) = (&group.name, player_multipliers_name(game, group));
         match &group.index {
             None => quote!(#[doc = " Player's own constraints."] pub #gname: #pname),
-            Some((_, n)) => quote!(#[doc = " Each player's own constraints."] pub #gname: [#pname; #n]),
+            Some((_, n)) => {
+                quote!(#[doc = " Each player's own constraints."] pub #gname: [#pname; #n])
+            }
         }
     });
     let doc = format!(" The multipliers of a solution of [`{name}`] (see `{name}::multipliers`).");
