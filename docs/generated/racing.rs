@@ -1,4 +1,4 @@
-// The expansion of the `game!` invocation in `tests/src/racing.rs`,
+// The expansion of the `game!` invocation in `gne-examples/src/racing/game.rs`,
 // pretty-printed. Generated; do not edit. A test checks that it matches
 // what the macro emits; regenerate with
 //     GNE_BLESS=1 cargo test -p gne-tests --test generated_docs
@@ -6,20 +6,29 @@
 // The game as written:
 //
 // game! {
-//     /// Two cars racing (specs/racing.md), written once for both cars.
-//     pub struct Racing {
+//     /// Two cars racing on a track: maximise your progress relative to the
+//     /// other car's over the horizon, with little input effort, without
+//     /// coming closer than `d_safe`.
+//     #[derive(Clone)]
+//     pub struct RacingGame {
 //         params {
 //             /// Number of stages `N`.
 //             horizon: usize,
-//             /// Time step of a stage.
+//             /// Time step of one stage (s).
 //             dt: f64,
-//             /// Input weight.
+//             /// Weight of the input effort.
 //             beta_u: f64,
-//             /// Safety distance.
+//             /// Safety distance (m).
 //             d_safe: f64,
-//             /// Speed limit of each car.
+//             /// Top speed of each car (m/s).
 //             v_max: [f64; 2],
-//             /// Initial state of each car.
+//             /// Half-width of the drivable corridor for the car's centre (m).
+//             half_width: f64,
+//             /// Acceleration limit (m/s^2), symmetric.
+//             accel_limit: f64,
+//             /// Steering limit (rad), symmetric.
+//             steer_limit: f64,
+//             /// Current state `[v, e_psi, s, e_y, X, Y]` of each car.
 //             init: [[f64; 6]; 2],
 //             /// The track.
 //             track: Track,
@@ -33,38 +42,55 @@
 //             }
 //             subject_to {
 //                 for k in 0..horizon { x[k + 1] == rk4_step(&track, &x[k], &u[k], dt); }
-//                 for k in 0..horizon { -2.1 <= u[k][0] <= 2.1; -0.436 <= u[k][1] <= 0.436; }
-//                 for k in 1..=horizon { 0.0 <= x[k][0] <= v_max[i]; -0.55 <= x[k][3] <= 0.55; }
+//                 for k in 0..horizon {
+//                     -accel_limit <= u[k][0] <= accel_limit;
+//                     -steer_limit <= u[k][1] <= steer_limit;
+//                 }
+//                 for k in 1..=horizon {
+//                     0.0 <= x[k][0] <= v_max[i];
+//                     -half_width <= x[k][3] <= half_width;
+//                 }
 //             }
 //         }
 //         shared {
 //             for k in 1..=horizon {
-//                 (car[0].x[k][4] - car[1].x[k][4]).powi(2) + (car[0].x[k][5] - car[1].x[k][5]).powi(2) >= d_safe * d_safe;
+//                 (car[0].x[k][4] - car[1].x[k][4]) * (car[0].x[k][4] - car[1].x[k][4])
+//                     + (car[0].x[k][5] - car[1].x[k][5]) * (car[0].x[k][5] - car[1].x[k][5])
+//                     >= d_safe * d_safe;
 //             }
 //         }
 //     }
 // }
 
-/// Two cars racing (specs/racing.md), written once for both cars.
-pub struct Racing {
+/// Two cars racing on a track: maximise your progress relative to the
+/// other car's over the horizon, with little input effort, without
+/// coming closer than `d_safe`.
+#[derive(Clone)]
+pub struct RacingGame {
     /// Number of stages `N`.
     pub horizon: usize,
-    /// Time step of a stage.
+    /// Time step of one stage (s).
     pub dt: f64,
-    /// Input weight.
+    /// Weight of the input effort.
     pub beta_u: f64,
-    /// Safety distance.
+    /// Safety distance (m).
     pub d_safe: f64,
-    /// Speed limit of each car.
+    /// Top speed of each car (m/s).
     pub v_max: [f64; 2],
-    /// Initial state of each car.
+    /// Half-width of the drivable corridor for the car's centre (m).
+    pub half_width: f64,
+    /// Acceleration limit (m/s^2), symmetric.
+    pub accel_limit: f64,
+    /// Steering limit (rad), symmetric.
+    pub steer_limit: f64,
+    /// Current state `[v, e_psi, s, e_y, X, Y]` of each car.
     pub init: [[f64; 6]; 2],
     /// The track.
     pub track: Track,
 }
-/// Identifies one element (cost term or constraint) of [`Racing`]: which statement, and the values of its player index and loop variables.
+/// Identifies one element (cost term or constraint) of [`RacingGame`]: which statement, and the values of its player index and loop variables.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum RacingKey {
+pub enum RacingGameKey {
     /// `car[i].minimize[0]`: `-x[horizon][2] + car[1 - i].x[horizon][2]`
     CarMinimize0 {
         /// Value of `i`.
@@ -84,45 +110,45 @@ pub enum RacingKey {
         /// Value of `k`.
         k: usize,
     },
-    /// `shared[0][k]`: `(car[0].x[k][4] - car[1].x[k][4]).powi(2) + (car[0].x[k][5] - car[1].x[k][5]).powi(2) >= d_safe * d_safe`
+    /// `shared[0][k]`: `(car[0].x[k][4] - car[1].x[k][4]) * (car[0].x[k][4] - car[1].x[k][4]) + (car[0].x[k][5] - car[1].x[k][5]) * (car[0].x[k][5] - car[1].x[k][5]) >= d_safe * d_safe`
     Shared0 {
         /// Value of `k`.
         k: usize,
     },
 }
-/// The decision variables of player `car[i]` of [`Racing`].
+/// The decision variables of player `car[i]` of [`RacingGame`].
 #[derive(Debug, Clone, PartialEq)]
-pub struct RacingCarProfile {
+pub struct RacingGameCarProfile {
     /// `x`, one entry per stage of `0..=horizon` (entry `n` is stage `n` plus the range's start).
     pub x: ::std::vec::Vec<[f64; 6usize]>,
     /// `u`, one entry per stage of `0..horizon` (entry `n` is stage `n` plus the range's start).
     pub u: ::std::vec::Vec<[f64; 2usize]>,
 }
-/// A primal vector of [`Racing`] read player by player (see `Racing::profile`).
+/// A primal vector of [`RacingGame`] read player by player (see `RacingGame::profile`).
 #[derive(Debug, Clone, PartialEq)]
-pub struct RacingProfile {
+pub struct RacingGameProfile {
     /// Players `car[0]` to `car[1]`.
-    pub car: [RacingCarProfile; 2usize],
+    pub car: [RacingGameCarProfile; 2usize],
 }
-/// The multipliers of player `car`'s own constraints in [`Racing`] (`mu` of equalities, `lambda >= 0` of inequalities).
+/// The multipliers of player `car`'s own constraints in [`RacingGame`] (`mu` of equalities, `lambda >= 0` of inequalities).
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct RacingCarMultipliers {
+pub struct RacingGameCarMultipliers {
     /// `x[k + 1] == rk4_step(&track, &x[k], &u[k], dt)`: one entry per element (its loops in order), 6 multipliers each.
     pub subject_to_0: ::std::vec::Vec<[f64; 6usize]>,
 }
-/// The fictitious multipliers `sigma >= 0` of the shared constraints of [`Racing`]: player `i`'s own is `A_i sigma`.
+/// The fictitious multipliers `sigma >= 0` of the shared constraints of [`RacingGame`]: player `i`'s own is `A_i sigma`.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct RacingSharedMultipliers {
-    /// `(car[0].x[k][4] - car[1].x[k][4]).powi(2) + (car[0].x[k][5] - car[1].x[k][5]).powi(2) >= d_safe * d_safe`: one entry per element (its loops in order), one multiplier each.
+pub struct RacingGameSharedMultipliers {
+    /// `(car[0].x[k][4] - car[1].x[k][4]) * (car[0].x[k][4] - car[1].x[k][4]) + (car[0].x[k][5] - car[1].x[k][5]) * (car[0].x[k][5] - car[1].x[k][5]) >= d_safe * d_safe`: one entry per element (its loops in order), one multiplier each.
     pub shared_0: ::std::vec::Vec<f64>,
 }
-/// The multipliers of a solution of [`Racing`] (see `Racing::multipliers`).
+/// The multipliers of a solution of [`RacingGame`] (see `RacingGame::multipliers`).
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct RacingMultipliers {
+pub struct RacingGameMultipliers {
     /// Each player's own constraints.
-    pub car: [RacingCarMultipliers; 2usize],
+    pub car: [RacingGameCarMultipliers; 2usize],
     /// The shared constraints.
-    pub shared: RacingSharedMultipliers,
+    pub shared: RacingGameSharedMultipliers,
 }
 #[allow(
     unused_variables,
@@ -136,10 +162,10 @@ const _: () = {
     /// Where each simple bound comes from: (statement, parameters it reads).
     static __GNE_BOUND_SOURCES: [(&str, &str); 5usize] = [
         ("car[i].declaration `x[0] = init[i]`", "init"),
-        ("car[i].subject_to `-2.1 <= u[k][0] <= 2.1`", ""),
-        ("car[i].subject_to `-0.436 <= u[k][1] <= 0.436`", ""),
+        ("car[i].subject_to `-accel_limit <= u[k][0] <= accel_limit`", "accel_limit"),
+        ("car[i].subject_to `-steer_limit <= u[k][1] <= steer_limit`", "steer_limit"),
         ("car[i].subject_to `0.0 <= x[k][0] <= v_max[i]`", "v_max"),
-        ("car[i].subject_to `-0.55 <= x[k][3] <= 0.55`", ""),
+        ("car[i].subject_to `-half_width <= x[k][3] <= half_width`", "half_width"),
     ];
     /// Offsets of every variable block for the current parameters.
     struct __GneLayout {
@@ -187,7 +213,7 @@ const _: () = {
         }
     }
     fn __gne_layout(
-        __gne_game: &Racing,
+        __gne_game: &RacingGame,
     ) -> ::core::result::Result<__GneLayout, ::gne_core::game::GameError> {
         let mut __gne_off: usize = 0;
         let mut g0_players = [(0usize, 0usize); 2usize];
@@ -246,7 +272,7 @@ const _: () = {
     }
     /// `-x[horizon][2] + car[1 - i].x[horizon][2]`
     struct __ElemCarMinimize0<'a> {
-        __gne_game: &'a Racing,
+        __gne_game: &'a RacingGame,
         i: usize,
     }
     impl ::gne_core::element::ElementFn<2usize, 1usize> for __ElemCarMinimize0<'_> {
@@ -255,7 +281,7 @@ const _: () = {
             &self,
             __gne_v: &[D; 2usize],
         ) -> [D; 1usize] {
-            let __gne_game: &Racing = self.__gne_game;
+            let __gne_game: &RacingGame = self.__gne_game;
             let i: usize = self.i;
             let __gne_s0: D = __gne_v[0usize];
             let __gne_s1: D = __gne_v[1usize];
@@ -264,7 +290,7 @@ const _: () = {
     }
     /// `(u[k][0] * u[k][0] + u[k][1] * u[k][1]) * (beta_u / 2.0)`
     struct __ElemCarMinimize1<'a> {
-        __gne_game: &'a Racing,
+        __gne_game: &'a RacingGame,
         i: usize,
         k: usize,
     }
@@ -274,7 +300,7 @@ const _: () = {
             &self,
             __gne_v: &[D; 2usize],
         ) -> [D; 1usize] {
-            let __gne_game: &Racing = self.__gne_game;
+            let __gne_game: &RacingGame = self.__gne_game;
             let i: usize = self.i;
             let k: usize = self.k;
             let __gne_s0: D = __gne_v[0usize];
@@ -284,7 +310,7 @@ const _: () = {
     }
     /// `x[k + 1] == rk4_step(&track, &x[k], &u[k], dt)`
     struct __ElemCarSubjectTo0<'a> {
-        __gne_game: &'a Racing,
+        __gne_game: &'a RacingGame,
         i: usize,
         k: usize,
     }
@@ -295,7 +321,7 @@ const _: () = {
             &self,
             __gne_v: &[D; 8usize],
         ) -> [D; 6usize] {
-            let __gne_game: &Racing = self.__gne_game;
+            let __gne_game: &RacingGame = self.__gne_game;
             let i: usize = self.i;
             let k: usize = self.k;
             let __gne_s1: [D; 6usize] = [
@@ -348,9 +374,9 @@ const _: () = {
             })
         }
     }
-    /// `(car[0].x[k][4] - car[1].x[k][4]).powi(2) + (car[0].x[k][5] - car[1].x[k][5]).powi(2) >= d_safe * d_safe`
+    /// `(car[0].x[k][4] - car[1].x[k][4]) * (car[0].x[k][4] - car[1].x[k][4]) + (car[0].x[k][5] - car[1].x[k][5]) * (car[0].x[k][5] - car[1].x[k][5]) >= d_safe * d_safe`
     struct __ElemShared0<'a> {
-        __gne_game: &'a Racing,
+        __gne_game: &'a RacingGame,
         k: usize,
     }
     impl ::gne_core::element::ElementFn<4usize, 1usize> for __ElemShared0<'_> {
@@ -359,7 +385,7 @@ const _: () = {
             &self,
             __gne_v: &[D; 4usize],
         ) -> [D; 1usize] {
-            let __gne_game: &Racing = self.__gne_game;
+            let __gne_game: &RacingGame = self.__gne_game;
             let k: usize = self.k;
             let __gne_s0: D = __gne_v[0usize];
             let __gne_s1: D = __gne_v[1usize];
@@ -367,13 +393,14 @@ const _: () = {
             let __gne_s3: D = __gne_v[3usize];
             [
                 D::from(__gne_game.d_safe * __gne_game.d_safe)
-                    - ((__gne_s0 - __gne_s2).powi(2) + (__gne_s1 - __gne_s3).powi(2)),
+                    - ((__gne_s0 - __gne_s2) * (__gne_s0 - __gne_s2)
+                        + (__gne_s1 - __gne_s3) * (__gne_s1 - __gne_s3)),
             ]
         }
     }
     /// Evaluates every simple bound statement into `__gne_bounds`.
     fn __gne_write_bounds(
-        __gne_game: &Racing,
+        __gne_game: &RacingGame,
         __gne_layout: &__GneLayout,
         __gne_bounds: &mut ::gne_core::__private::Bounds<'_>,
     ) -> ::core::result::Result<(), ::gne_core::game::GameError> {
@@ -420,8 +447,8 @@ const _: () = {
                         2usize,
                         &__gne_what,
                     )?;
-                    let __gne_lower: f64 = -2.1;
-                    let __gne_upper: f64 = 2.1;
+                    let __gne_lower: f64 = -__gne_game.accel_limit;
+                    let __gne_upper: f64 = __gne_game.accel_limit;
                     __gne_bounds
                         .apply(
                             __gne_at + 0usize,
@@ -450,8 +477,8 @@ const _: () = {
                         2usize,
                         &__gne_what,
                     )?;
-                    let __gne_lower: f64 = -0.436;
-                    let __gne_upper: f64 = 0.436;
+                    let __gne_lower: f64 = -__gne_game.steer_limit;
+                    let __gne_upper: f64 = __gne_game.steer_limit;
                     __gne_bounds
                         .apply(
                             __gne_at + 1usize,
@@ -510,8 +537,8 @@ const _: () = {
                         6usize,
                         &__gne_what,
                     )?;
-                    let __gne_lower: f64 = -0.55;
-                    let __gne_upper: f64 = 0.55;
+                    let __gne_lower: f64 = -__gne_game.half_width;
+                    let __gne_upper: f64 = __gne_game.half_width;
                     __gne_bounds
                         .apply(
                             __gne_at + 3usize,
@@ -525,12 +552,12 @@ const _: () = {
         }
         ::core::result::Result::Ok(())
     }
-    impl ::gne_core::game::Game for Racing {
-        type Key = RacingKey;
+    impl ::gne_core::game::Game for RacingGame {
+        type Key = RacingGameKey;
         fn structure(
             &self,
         ) -> ::core::result::Result<
-            ::gne_core::game::GameStructure<RacingKey>,
+            ::gne_core::game::GameStructure<RacingGameKey>,
             ::gne_core::game::GameError,
         > {
             let __gne_game = self;
@@ -570,7 +597,7 @@ const _: () = {
                             kind: ::gne_core::game::ElementKind::Cost {
                                 player: 0usize + i,
                             },
-                            key: RacingKey::CarMinimize0 { i },
+                            key: RacingGameKey::CarMinimize0 { i },
                             vars: __gne_vars,
                             outputs: 1usize,
                             linear_vars: 0usize,
@@ -606,7 +633,10 @@ const _: () = {
                                 kind: ::gne_core::game::ElementKind::Cost {
                                     player: 0usize + i,
                                 },
-                                key: RacingKey::CarMinimize1 { i, k },
+                                key: RacingGameKey::CarMinimize1 {
+                                    i,
+                                    k,
+                                },
                                 vars: __gne_vars,
                                 outputs: 1usize,
                                 linear_vars: 0usize,
@@ -650,7 +680,10 @@ const _: () = {
                                 kind: ::gne_core::game::ElementKind::Equality {
                                     player: 0usize + i,
                                 },
-                                key: RacingKey::CarSubjectTo0 { i, k },
+                                key: RacingGameKey::CarSubjectTo0 {
+                                    i,
+                                    k,
+                                },
                                 vars: __gne_vars,
                                 outputs: 6usize,
                                 linear_vars: 6usize,
@@ -696,7 +729,7 @@ const _: () = {
                     __gne_elements
                         .push(::gne_core::game::ElementSpec {
                             kind: ::gne_core::game::ElementKind::Shared,
-                            key: RacingKey::Shared0 { k },
+                            key: RacingGameKey::Shared0 { k },
                             vars: __gne_vars,
                             outputs: 1usize,
                             linear_vars: 0usize,
@@ -745,13 +778,13 @@ const _: () = {
         }
         fn eval_element(
             &self,
-            key: &RacingKey,
+            key: &RacingGameKey,
             x_local: &[f64],
             order: ::gne_core::element::DerivativeOrder,
             out: &mut ::gne_core::element::ElementOutput,
         ) -> ::core::result::Result<(), ::gne_core::element::NonFiniteElement> {
             match *key {
-                RacingKey::CarMinimize0 { i } => {
+                RacingGameKey::CarMinimize0 { i } => {
                     ::gne_core::element::evaluate(
                         &__ElemCarMinimize0 {
                             __gne_game: self,
@@ -762,7 +795,7 @@ const _: () = {
                         out,
                     )
                 }
-                RacingKey::CarMinimize1 { i, k } => {
+                RacingGameKey::CarMinimize1 { i, k } => {
                     ::gne_core::element::evaluate(
                         &__ElemCarMinimize1 {
                             __gne_game: self,
@@ -774,7 +807,7 @@ const _: () = {
                         out,
                     )
                 }
-                RacingKey::CarSubjectTo0 { i, k } => {
+                RacingGameKey::CarSubjectTo0 { i, k } => {
                     ::gne_core::element::evaluate_split(
                         &__ElemCarSubjectTo0 {
                             __gne_game: self,
@@ -786,7 +819,7 @@ const _: () = {
                         out,
                     )
                 }
-                RacingKey::Shared0 { k } => {
+                RacingGameKey::Shared0 { k } => {
                     ::gne_core::element::evaluate(
                         &__ElemShared0 {
                             __gne_game: self,
@@ -800,7 +833,7 @@ const _: () = {
             }
         }
     }
-    impl Racing {
+    impl RacingGame {
         /// Indices of players `car[0]` to `car[1]` in the game's player list.
         pub const CAR: [usize; 2usize] = [0usize, 1usize];
         /// Number of players.
@@ -823,23 +856,23 @@ const _: () = {
         pub fn profile(
             &self,
             x: &[f64],
-        ) -> ::core::result::Result<RacingProfile, ::gne_core::game::GameError> {
+        ) -> ::core::result::Result<RacingGameProfile, ::gne_core::game::GameError> {
             let __gne_layout = __gne_layout(self)?;
             if x.len() != __gne_layout.num_vars {
                 return ::core::result::Result::Err(
                     ::gne_core::game::GameError::Structure(
                         ::std::format!(
                             "a primal vector of {} has {} entries, but {} were given",
-                            "Racing", __gne_layout.num_vars, x.len()
+                            "RacingGame", __gne_layout.num_vars, x.len()
                         ),
                     ),
                 );
             }
-            ::core::result::Result::Ok(RacingProfile {
+            ::core::result::Result::Ok(RacingGameProfile {
                 car: [
                     {
                         let __gne_p = 0usize;
-                        RacingCarProfile {
+                        RacingGameCarProfile {
                             x: ::gne_core::__private::read_staged::<
                                 6usize,
                             >(x, __gne_layout.g0_v0[__gne_p]),
@@ -850,7 +883,7 @@ const _: () = {
                     },
                     {
                         let __gne_p = 1usize;
-                        RacingCarProfile {
+                        RacingGameCarProfile {
                             x: ::gne_core::__private::read_staged::<
                                 6usize,
                             >(x, __gne_layout.g0_v0[__gne_p]),
@@ -870,7 +903,7 @@ const _: () = {
         /// number of stages, and the errors of `structure()`.
         pub fn primal(
             &self,
-            profile: &RacingProfile,
+            profile: &RacingGameProfile,
         ) -> ::core::result::Result<::std::vec::Vec<f64>, ::gne_core::game::GameError> {
             let __gne_layout = __gne_layout(self)?;
             let mut x = ::std::vec![0.0; __gne_layout.num_vars];
@@ -896,7 +929,7 @@ const _: () = {
             ::core::result::Result::Ok(x)
         }
     }
-    impl Racing {
+    impl RacingGame {
         /// Reads the multipliers of `solution` (a solution of this game
         /// for its current shape) statement by statement.
         ///
@@ -905,9 +938,9 @@ const _: () = {
         pub fn multipliers(
             &self,
             solution: &::gne_core::game::GameSolution,
-        ) -> ::core::result::Result<RacingMultipliers, ::gne_core::game::GameError> {
+        ) -> ::core::result::Result<RacingGameMultipliers, ::gne_core::game::GameError> {
             let __gne_game = self;
-            let mut __gne_m = <RacingMultipliers as ::core::default::Default>::default();
+            let mut __gne_m = <RacingGameMultipliers as ::core::default::Default>::default();
             let mut __gne_e: usize = 0;
             {
                 for i in 0..2usize {
@@ -959,26 +992,26 @@ const _: () = {
             ::core::result::Result::Ok(__gne_m)
         }
     }
-    impl ::gne_core::game::TypedGame for Racing {
-        type Profile = RacingProfile;
-        type Multipliers = RacingMultipliers;
+    impl ::gne_core::game::TypedGame for RacingGame {
+        type Profile = RacingGameProfile;
+        type Multipliers = RacingGameMultipliers;
         fn profile(
             &self,
             x: &[f64],
-        ) -> ::core::result::Result<RacingProfile, ::gne_core::game::GameError> {
-            Racing::profile(self, x)
+        ) -> ::core::result::Result<RacingGameProfile, ::gne_core::game::GameError> {
+            RacingGame::profile(self, x)
         }
         fn primal(
             &self,
-            profile: &RacingProfile,
+            profile: &RacingGameProfile,
         ) -> ::core::result::Result<::std::vec::Vec<f64>, ::gne_core::game::GameError> {
-            Racing::primal(self, profile)
+            RacingGame::primal(self, profile)
         }
         fn multipliers(
             &self,
             solution: &::gne_core::game::GameSolution,
-        ) -> ::core::result::Result<RacingMultipliers, ::gne_core::game::GameError> {
-            Racing::multipliers(self, solution)
+        ) -> ::core::result::Result<RacingGameMultipliers, ::gne_core::game::GameError> {
+            RacingGame::multipliers(self, solution)
         }
     }
 };

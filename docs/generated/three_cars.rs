@@ -1,4 +1,4 @@
-// The expansion of the `game!` invocation in `tests/src/three_cars.rs`,
+// The expansion of the `game!` invocation in `gne-examples/src/games/three_cars.rs`,
 // pretty-printed. Generated; do not edit. A test checks that it matches
 // what the macro emits; regenerate with
 //     GNE_BLESS=1 cargo test -p gne-tests --test generated_docs
@@ -6,38 +6,43 @@
 // The game as written:
 //
 // game! {
-//     /// Three cars on two lanes (paper, section "A simple example").
+//     /// The three-car game: one stage, `x_i = x0_i + v_i dt`, cars 2 and 3 in one lane.
 //     pub struct ThreeCars {
 //         params {
 //             /// Initial positions of the three cars.
 //             x0: [f64; 3],
-//             /// Time step.
+//             /// Length of the single stage.
 //             dt: f64,
 //         }
 //         player car1 {
-//             var x; var v;
+//             var x;
+//             var v;
 //             minimize -x + car2.x + v * v / 2.0;
 //             subject_to { x == x0[0] + v * dt; }
 //         }
 //         player car2 {
-//             var x; var v;
+//             var x;
+//             var v;
 //             minimize -x + car1.x + v * v / 2.0;
 //             subject_to { x == x0[1] + v * dt; }
 //         }
 //         player car3 {
-//             var x; var v;
+//             var x;
+//             var v;
 //             minimize -car1.x + car2.x + v * v / 2.0;
 //             subject_to { x == x0[2] + v * dt; }
 //         }
-//         shared { car2.x <= car3.x; }
+//         shared {
+//             car2.x <= car3.x;
+//         }
 //     }
 // }
 
-/// Three cars on two lanes (paper, section "A simple example").
+/// The three-car game: one stage, `x_i = x0_i + v_i dt`, cars 2 and 3 in one lane.
 pub struct ThreeCars {
     /// Initial positions of the three cars.
     pub x0: [f64; 3],
-    /// Time step.
+    /// Length of the single stage.
     pub dt: f64,
 }
 /// Identifies one element (cost term or constraint) of [`ThreeCars`]: which statement, and the values of its player index and loop variables.

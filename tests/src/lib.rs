@@ -7,9 +7,8 @@
 
 pub mod check;
 pub mod features;
-pub mod harker;
 pub mod lifting;
 pub mod racing;
+pub mod soft;
 pub mod split;
-pub mod three_cars;
 pub mod unicycles;

@@ -10,12 +10,12 @@ use gne_core::game::{
     CertificateSettings, Game, GameSolver, KktSystem, SharedWeights, Start, certify_solution,
 };
 use gne_core::mcp::Mcp;
+use gne_examples::games::harker::Harker;
+use gne_examples::games::three_cars::ThreeCars;
 use gne_tests::check::{Points, check_kkt};
 use gne_tests::features::Features;
-use gne_tests::harker::Harker;
 use gne_tests::lifting::Lifting;
 use gne_tests::racing::{Racing, Track};
-use gne_tests::three_cars::ThreeCars;
 use gne_tests::unicycles::Unicycles;
 
 fn three_cars() -> ThreeCars {

@@ -8,10 +8,11 @@
 
 use std::path::PathBuf;
 
-/// `(game source in tests/src, generated file in docs/generated)`
+/// `(game source, relative to the workspace, generated file in docs/generated)`:
+/// the games the paper runs, as gne-examples defines them.
 const GAMES: [(&str, &str); 2] = [
-    ("three_cars.rs", "three_cars.rs"),
-    ("racing.rs", "racing.rs"),
+    ("gne-examples/src/games/three_cars.rs", "three_cars.rs"),
+    ("gne-examples/src/racing/game.rs", "racing.rs"),
 ];
 
 /// The `game! { .. }` invocation of a source file.
@@ -32,7 +33,7 @@ fn expansion(source_name: &str, source: &str) -> String {
         gne_macros_codegen::try_expand(game_macro(source).tokens).expect("the game expands");
     let file: syn::File = syn::parse2(expanded).expect("the expansion is a valid file");
     let mut header = format!(
-        "// The expansion of the `game!` invocation in `tests/src/{source_name}`,\n\
+        "// The expansion of the `game!` invocation in `{source_name}`,\n\
          // pretty-printed. Generated; do not edit. A test checks that it matches\n\
          // what the macro emits; regenerate with\n\
          //     GNE_BLESS=1 cargo test -p gne-tests --test generated_docs\n\
@@ -57,8 +58,7 @@ fn generated_docs_match_the_macro() {
     let bless = std::env::var("GNE_BLESS").is_ok_and(|v| v == "1");
     let mut stale = Vec::new();
     for (source_name, doc_name) in GAMES {
-        let source =
-            std::fs::read_to_string(root.join("tests/src").join(source_name)).expect("game source");
+        let source = std::fs::read_to_string(root.join(source_name)).expect("game source");
         let want = expansion(source_name, &source);
         let path = root.join("docs/generated").join(doc_name);
         if bless {

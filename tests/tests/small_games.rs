@@ -3,8 +3,8 @@
 
 use gne_core::element::{DerivativeOrder, ElementOutput};
 use gne_core::game::{ElementKind, Game};
+use gne_examples::games::harker::Harker;
 use gne_tests::check::{Points, check_element_derivatives, local};
-use gne_tests::harker::Harker;
 use gne_tests::lifting::Lifting;
 
 #[test]

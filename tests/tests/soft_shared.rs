@@ -8,7 +8,7 @@
 //! `sigma = w D / (1 + w (1 + alpha))`; hard, `sigma = D / (1 + alpha)`.
 
 use gne_core::game::{Game, GameError, GameSolver, SharedPenalty, SharedWeights, Start};
-use gne_tests::three_cars::SoftThreeCars;
+use gne_tests::soft::SoftThreeCars;
 
 fn game(w: f64) -> SoftThreeCars {
     SoftThreeCars {

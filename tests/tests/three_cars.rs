@@ -5,8 +5,8 @@
 
 use gne_core::element::{DerivativeOrder, ElementOutput};
 use gne_core::game::{ElementKind, Game, GameError, PlayerLayout};
+use gne_examples::games::three_cars::{ThreeCars, ThreeCarsCar1Profile, ThreeCarsKey};
 use gne_tests::check::{Points, check_element_derivatives, local};
-use gne_tests::three_cars::{ThreeCars, ThreeCarsCar1Profile, ThreeCarsKey};
 
 fn paper() -> ThreeCars {
     ThreeCars {

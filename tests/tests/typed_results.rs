@@ -8,8 +8,8 @@
 //! plus the shared term, which car 1 does not hold).
 
 use gne_core::game::{GameSolver, KktRow, SharedWeights, Start};
+use gne_examples::games::three_cars::ThreeCars;
 use gne_tests::racing::{Racing, Track};
-use gne_tests::three_cars::ThreeCars;
 
 #[test]
 fn three_cars_read_as_profiles_and_multipliers() {
