@@ -101,6 +101,15 @@ fn a_tiny_sweep_reports_kkt_points_with_their_own_costs() {
     // sqrt(0.3 * 3) = 0.948683... -> 0.9487.
     let alphas = [0.3, 0.9487, 3.0];
     assert_eq!(config.alphas().unwrap(), alphas);
+    // One alpha is a range only with equal ends.
+    let one = |lo: f64, hi: f64| SweepConfig {
+        alpha_min: lo,
+        alpha_max: hi,
+        count: 1,
+        ..config.clone()
+    };
+    assert_eq!(one(0.5, 0.5).alphas().unwrap(), [0.5]);
+    assert!(one(0.3, 3.0).alphas().is_err());
     let report = run_sweep(&config).unwrap();
     let track = Track::straight();
     let n = config.horizon;

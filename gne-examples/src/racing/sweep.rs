@@ -85,7 +85,11 @@ impl SweepConfig {
         }
         match self.count {
             0 => Err(bad("count must be at least 1".into())),
-            1 => Ok(vec![self.alpha_min]),
+            1 if self.alpha_min == self.alpha_max => Ok(vec![self.alpha_min]),
+            1 => Err(bad(format!(
+                "one alpha cannot span [{}, {}]: give a count of at least 2, or equal ends",
+                self.alpha_min, self.alpha_max
+            ))),
             n => {
                 let (lo, hi) = (self.alpha_min.ln(), self.alpha_max.ln());
                 // Four significant digits: readable labels, exact ends.
