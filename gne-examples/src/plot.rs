@@ -14,7 +14,9 @@
 //! - [`CostFigure`]: both cars' costs against `alpha`, coloured by branch,
 //!   the normalized solution marked;
 //! - [`ProfileFigure`]: speed and steering over the horizon for several
-//!   `alpha`.
+//!   `alpha`;
+//! - [`PathsFigure`]: any game's players as paths in the plane, one colour
+//!   per player, from its typed profile and a mapping to positions.
 //!
 //! The domain modules (sweeps, races, studies) only return data; the
 //! functions here turn their results into figures:
@@ -47,6 +49,7 @@
 //! ```
 
 mod costs;
+mod paths;
 mod profiles;
 mod results;
 mod style;
@@ -58,6 +61,7 @@ use std::path::Path;
 use thiserror::Error;
 
 pub use costs::{CostFigure, CostPoint};
+pub use paths::{PathsFigure, PlayerPath};
 pub use profiles::{HorizonProfile, ProfileFigure};
 pub use results::{
     monte_carlo_figure, race_trajectory_figure, sweep_cost_figure, sweep_profile_figure,

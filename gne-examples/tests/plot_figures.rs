@@ -439,3 +439,41 @@ fn write_svg_writes_the_rendered_document() {
     ));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn any_game_draws_one_colour_per_player() {
+    use gne_core::game::{GameSolver, SharedWeights, Start};
+    use gne_examples::games::three_cars::ThreeCars;
+    use gne_examples::plot::{PathsFigure, PlotError, series_colour};
+
+    let mut solver = GameSolver::new(ThreeCars::default());
+    let weights = SharedWeights::normalized(solver.structure().unwrap());
+    let eq = solver.solve(&weights, Start::Cold).unwrap();
+    let g = solver.game();
+    let lanes = |p: &gne_examples::games::three_cars::ThreeCarsProfile| {
+        vec![
+            vec![[g.x0[0], 0.0], [p.car1.x, 0.0]],
+            vec![[g.x0[1], 1.0], [p.car2.x, 1.0]],
+            vec![[g.x0[2], 1.2], [p.car3.x, 1.2]],
+        ]
+    };
+    let figure = PathsFigure::from_solution("three cars", g, &eq, lanes).unwrap();
+    // The paths end where the solution puts the cars.
+    assert_eq!(figure.paths[1].points[1][0], eq.x[2]);
+    let svg = figure.render_svg().unwrap();
+    for (i, name) in ["car1", "car2", "car3"].iter().enumerate() {
+        assert!(svg.contains(name), "legend entry {name}");
+        let c = series_colour(i);
+        let hex = format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2);
+        assert!(svg.to_uppercase().contains(&hex), "colour {hex} of {name}");
+    }
+    // One path per player, and finite points.
+    let two = PathsFigure::from_solution("x", g, &eq, |p| lanes(p)[..2].to_vec());
+    assert!(matches!(two, Err(PlotError::InvalidData { .. })));
+    let mut bad = figure.clone();
+    bad.paths[0].points[0][1] = f64::NAN;
+    assert!(matches!(
+        bad.render_svg(),
+        Err(PlotError::InvalidData { .. })
+    ));
+}

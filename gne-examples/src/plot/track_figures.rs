@@ -47,7 +47,7 @@ impl TrackOutline {
         Self::from_track(track, 0.0, length, samples)
     }
 
-    fn lines(&self) -> [(&[[f64; 2]], RGBColor); 3] {
+    pub(super) fn lines(&self) -> [(&[[f64; 2]], RGBColor); 3] {
         [
             (&self.centerline, CENTERLINE_COLOUR),
             (&self.left, EDGE_COLOUR),
@@ -55,7 +55,7 @@ impl TrackOutline {
         ]
     }
 
-    fn check(&self) -> Result<(), PlotError> {
+    pub(super) fn check(&self) -> Result<(), PlotError> {
         for (name, line) in [
             ("centerline", &self.centerline),
             ("left edge", &self.left),
@@ -131,7 +131,7 @@ const MARGIN: u32 = 10;
 
 /// Extends the bounds (never shrinks them) so that width over height lies in
 /// `[0.6, 3]`, keeping one scale on both axes without extreme pictures.
-fn reasonable_aspect(bounds: Bounds) -> Bounds {
+pub(super) fn reasonable_aspect(bounds: Bounds) -> Bounds {
     let (w, h) = (bounds.x[1] - bounds.x[0], bounds.y[1] - bounds.y[0]);
     let mut out = bounds;
     let aspect = w / h;
@@ -146,7 +146,7 @@ fn reasonable_aspect(bounds: Bounds) -> Bounds {
 }
 
 /// Pixel size of one panel whose plotting area shows `bounds` at equal scale.
-fn panel_size(bounds: &Bounds) -> (u32, u32) {
+pub(super) fn panel_size(bounds: &Bounds) -> (u32, u32) {
     let plot_h = (PANEL_PLOT_WIDTH / bounds.aspect()).round() as u32;
     (
         PANEL_PLOT_WIDTH as u32 + Y_LABELS + 2 * MARGIN,
@@ -154,11 +154,11 @@ fn panel_size(bounds: &Bounds) -> (u32, u32) {
     )
 }
 
-type TrackChart<'a, 'b> =
+pub(super) type TrackChart<'a, 'b> =
     ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// A panel with axes and the track drawn, ready for series.
-fn track_panel<'a, 'b>(
+pub(super) fn track_panel<'a, 'b>(
     area: &'a DrawingArea<SVGBackend<'b>, Shift>,
     bounds: &Bounds,
     title: &str,
