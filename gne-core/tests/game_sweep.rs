@@ -1,10 +1,12 @@
-//! Continuation over shared weights follows known branches of equilibria.
+//! Continuation over shared weights and runtime parameters follows known
+//! branches of equilibria.
 
 mod common;
 
 use common::*;
 use gne_core::game::{
-    Game, GameSolver, GameSolverSettings, SharedWeights, Start, SweepPass, SweepSettings, sweep,
+    Game, GameSolver, GameSolverSettings, SharedWeights, Start, SweepPass, SweepSettings,
+    continuation, sweep,
 };
 use gne_core::solver::StepKind;
 
@@ -127,4 +129,51 @@ fn harker_continuation_stays_on_the_segment() {
             point.solution.x
         );
     }
+}
+
+#[test]
+fn continuation_follows_a_runtime_parameter_both_ways() {
+    // Car 3's start x3(0) from 0.75 to 1.6: the lane constraint binds while
+    // x2(0) + dt > x3(0), with sigma = (x2(0) + 1 - x3(0)) / (1 + alpha),
+    // and is slack (sigma = 0) beyond.
+    let mut solver = GameSolver::new(ThreeCars::default());
+    let s = solver.structure().unwrap().clone();
+    let alpha = 0.5;
+    let weights = SharedWeights::per_player(&s, &[1.0, 1.0, alpha]).unwrap();
+    let starts = [0.75, 1.0, 1.25, 1.6];
+    let result = continuation(
+        &mut solver,
+        &starts,
+        &weights,
+        |g, &x3| g.x0[2] = x3,
+        Start::Cold,
+        &SweepSettings::default(),
+    )
+    .unwrap();
+    assert_eq!(result.points.len(), 8);
+    for p in &result.points {
+        let sigma = ((0.5 + 1.0 - starts[p.index]) / (1.0 + alpha)).max(0.0);
+        assert!(p.is_certified(), "{:?} {}", p.pass, p.index);
+        assert!(
+            (p.solution.sigma[0] - sigma).abs() < 1e-7,
+            "{} {}",
+            p.index,
+            p.solution.sigma[0]
+        );
+    }
+    // Each point after the first of a pass starts from its neighbour.
+    let forward: Vec<_> = result
+        .pass(SweepPass::Forward)
+        .map(|p| p.warm_start_from)
+        .collect();
+    assert_eq!(forward, [None, Some(0), Some(1), Some(2)]);
+    let backward: Vec<_> = result
+        .pass(SweepPass::Backward)
+        .map(|p| p.warm_start_from)
+        .collect();
+    assert_eq!(backward, [Some(3), Some(3), Some(2), Some(1)]);
+    // The parameter stays at the last value the sweep set, and one compile
+    // served every point.
+    assert_eq!(solver.game().x0[2], 0.75);
+    assert_eq!(solver.rebuilds(), 1);
 }

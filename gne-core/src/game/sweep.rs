@@ -1,6 +1,8 @@
-//! Continuation over a list of shared weights (e.g. a grid of `alpha`),
-//! warm-starting each solve from its neighbour's solution, forward and
-//! backward, so that callers can follow and group branches of equilibria.
+//! Continuation over a list of points — shared weights (a grid of
+//! `alpha`, [`sweep`]) or values of any runtime parameter
+//! ([`continuation`]) — warm-starting each solve from its neighbour's
+//! solution, forward and backward, so that callers can follow and group
+//! branches of equilibria.
 
 use super::{
     Certificate, CertificateSettings, Game, GameError, GameSolution, GameSolver, SharedWeights,
@@ -114,26 +116,92 @@ pub fn sweep<G: Game>(
     start: Start<'_>,
     settings: &SweepSettings,
 ) -> Result<Sweep, GameError> {
+    let mut point = |_: &mut GameSolver<G>, i: usize| Ok(weights[i].clone());
+    sweep_points(solver, weights.len(), &mut point, start, settings)
+}
+
+/// Continuation in any runtime parameter: for each of `values` in turn,
+/// `set(game, value)` changes the game (a parameter update of the compiled
+/// game: an initial state, a limit, a penalty weight), and the game is
+/// solved with `weights`, warm-started from the last converged point as in
+/// [`sweep`] (whose settings apply; point `i` of the result is `values[i]`).
+///
+/// ```
+/// use gne_core::game::*;
+/// gne_macros::game! {
+///     struct ThreeCars {
+///         params { x0: [f64; 3] }
+///         player car1 { var x; var v; minimize -x + car2.x + v * v / 2.0; subject_to { x == x0[0] + v; } }
+///         player car2 { var x; var v; minimize -x + car1.x + v * v / 2.0; subject_to { x == x0[1] + v; } }
+///         player car3 { var x; var v; minimize -car1.x + car2.x + v * v / 2.0; subject_to { x == x0[2] + v; } }
+///         shared { car2.x <= car3.x; }
+///     }
+/// }
+/// # fn main() -> Result<(), GameError> {
+/// // Car 3 starting further ahead: the lane constraint binds less.
+/// let mut solver = GameSolver::new(ThreeCars { x0: [0.0, 0.5, 0.75] });
+/// let weights = SharedWeights::normalized(solver.structure()?);
+/// let starts = [0.75, 0.9, 1.05];
+/// let sweep = continuation(&mut solver, &starts, &weights, |g, &x3| g.x0[2] = x3,
+///     Start::Cold, &SweepSettings::default())?;
+/// for p in sweep.pass(SweepPass::Forward) {
+///     // sigma = (x2(0) + 1 - x3(0)) / (1 + alpha), alpha = 1.
+///     let sigma = (0.5 + 1.0 - starts[p.index]) / 2.0;
+///     assert!((p.solution.sigma[0] - sigma).abs() < 1e-8 && p.is_certified());
+/// }
+/// # Ok(()) }
+/// ```
+///
+/// # Errors
+/// As [`sweep`], and errors of the parameter updates (a value that makes
+/// the game invalid or changes its shape).
+pub fn continuation<G: Game, V>(
+    solver: &mut GameSolver<G>,
+    values: &[V],
+    weights: &SharedWeights,
+    mut set: impl FnMut(&mut G, &V),
+    start: Start<'_>,
+    settings: &SweepSettings,
+) -> Result<Sweep, GameError> {
+    let mut point = |s: &mut GameSolver<G>, i: usize| {
+        s.update_params(|g| set(g, &values[i]))?;
+        Ok(weights.clone())
+    };
+    sweep_points(solver, values.len(), &mut point, start, settings)
+}
+
+/// Prepares point `i` of a sweep on the solver and returns its weights.
+type PointSetup<'p, G> =
+    dyn FnMut(&mut GameSolver<G>, usize) -> Result<SharedWeights, GameError> + 'p;
+
+fn sweep_points<G: Game>(
+    solver: &mut GameSolver<G>,
+    count: usize,
+    point: &mut PointSetup<'_, G>,
+    start: Start<'_>,
+    settings: &SweepSettings,
+) -> Result<Sweep, GameError> {
     let own = solver.settings().full_start_active_set_steps;
     if !settings.active_set_steps {
         solver.settings_mut().full_start_active_set_steps = None;
     }
-    let result = sweep_passes(solver, weights, start, settings);
+    let result = sweep_passes(solver, count, point, start, settings);
     solver.settings_mut().full_start_active_set_steps = own;
     result
 }
 
 fn sweep_passes<G: Game>(
     solver: &mut GameSolver<G>,
-    weights: &[SharedWeights],
+    count: usize,
+    point: &mut PointSetup<'_, G>,
     start: Start<'_>,
     settings: &SweepSettings,
 ) -> Result<Sweep, GameError> {
     let mut points = Vec::new();
-    let order: Vec<usize> = (0..weights.len()).collect();
+    let order: Vec<usize> = (0..count).collect();
     let forward_last = run_pass(
         solver,
-        weights,
+        point,
         &order,
         SweepPass::Forward,
         start,
@@ -141,11 +209,11 @@ fn sweep_passes<G: Game>(
         settings,
         &mut points,
     )?;
-    if settings.both_directions && !weights.is_empty() {
+    if settings.both_directions && count > 0 {
         let reverse: Vec<usize> = order.iter().rev().copied().collect();
         run_pass(
             solver,
-            weights,
+            point,
             &reverse,
             SweepPass::Backward,
             start,
@@ -155,8 +223,9 @@ fn sweep_passes<G: Game>(
         )?;
     }
     if settings.cold_starts {
-        for (i, w) in weights.iter().enumerate() {
-            let solution = solver.solve(w, Start::Cold)?;
+        for i in 0..count {
+            let w = point(solver, i)?;
+            let solution = solver.solve(&w, Start::Cold)?;
             let certificate = certify(solver, &solution, settings)?;
             points.push(SweepPoint {
                 index: i,
@@ -175,7 +244,7 @@ fn sweep_passes<G: Game>(
 #[allow(clippy::too_many_arguments)]
 fn run_pass<G: Game>(
     solver: &mut GameSolver<G>,
-    weights: &[SharedWeights],
+    point: &mut PointSetup<'_, G>,
     order: &[usize],
     pass: SweepPass,
     start: Start<'_>,
@@ -185,12 +254,13 @@ fn run_pass<G: Game>(
 ) -> Result<Option<(usize, usize)>, GameError> {
     let mut previous = seed;
     for &i in order {
+        let weights = point(solver, i)?;
         let solution = match previous {
             Some((_, k)) => {
                 let z = points[k].solution.z().to_vec();
-                solver.solve(&weights[i], Start::Full(&z))?
+                solver.solve(&weights, Start::Full(&z))?
             }
-            None => solver.solve(&weights[i], start)?,
+            None => solver.solve(&weights, start)?,
         };
         let certificate = certify(solver, &solution, settings)?;
         let solved = solution.is_solved();
