@@ -17,3 +17,13 @@ pub mod track;
 #[doc = include_str!("../../README.md")]
 #[cfg(doctest)]
 pub struct ReadmeExamples;
+
+/// The guide's examples (`docs/guide.md`), compiled and run as doctests.
+#[doc = include_str!("../../docs/guide.md")]
+#[cfg(doctest)]
+pub struct GuideExamples;
+
+/// The examples of `docs/starts.md`, compiled and run as doctests.
+#[doc = include_str!("../../docs/starts.md")]
+#[cfg(doctest)]
+pub struct StartsExamples;

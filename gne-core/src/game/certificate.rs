@@ -31,7 +31,7 @@ use crate::solver::{SolveStatus, SolverSettings};
 use super::bounded_lsq::bounded_least_squares;
 use super::feasibility::{Violation, constraint_violation};
 use super::kkt::check_finite;
-use super::{Game, GameError, GameSolution, GameStructure, KktSystem};
+use super::{Game, GameError, GameSolution, GameStructure, KktSystem, SharedPenalty};
 
 /// Tolerances and starts of the certificate.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -216,11 +216,17 @@ pub fn certify_solution<G: Game>(
         }
         z
     };
+    // The best responses face the shared rows as the solve did (all hard,
+    // since a relaxed solution was refused above), whatever the game
+    // declares: a declared-soft game solved hard is certified as hard.
+    let penalties =
+        (!solution.shared_penalties.is_empty()).then_some(&solution.shared_penalties[..]);
     certify(
         game,
         &structure,
         &solution.x,
         Some(&multipliers),
+        penalties,
         settings,
         extra_starts,
     )
@@ -239,16 +245,18 @@ pub fn certify_point<G: Game>(
 ) -> Result<Certificate, GameError> {
     let structure = game.structure()?;
     structure.validate()?;
-    certify(game, &structure, x, None, settings, extra_starts)
+    certify(game, &structure, x, None, None, settings, extra_starts)
 }
 
 type MultiplierSource<'s, G> = &'s dyn Fn(&KktSystem<'_, G>, usize) -> Vec<f64>;
 
+#[allow(clippy::too_many_arguments)]
 fn certify<G: Game>(
     game: &G,
     structure: &GameStructure<G::Key>,
     x: &[f64],
     multipliers: Option<MultiplierSource<'_, G>>,
+    penalties: Option<&[SharedPenalty]>,
     settings: &CertificateSettings,
     extra_starts: &[Vec<f64>],
 ) -> Result<Certificate, GameError> {
@@ -262,6 +270,9 @@ fn certify<G: Game>(
     let mut players = Vec::with_capacity(structure.players.len());
     for p in 0..structure.players.len() {
         let mut br = KktSystem::best_response(game, structure, p, x)?;
+        if let Some(penalties) = penalties {
+            br.set_shared_penalties(penalties)?;
+        }
         let (z_candidate, estimated) = match multipliers {
             Some(source) => (source(&br, p), false),
             None => (
