@@ -204,3 +204,21 @@ fn certificates_serialize_and_check_their_inputs() {
         Err(GameError::Structure(_))
     ));
 }
+
+#[test]
+fn a_compiled_solver_certifies_as_the_free_function_does() {
+    let mut solver = GameSolver::new(ThreeCars::default());
+    let s = solver.structure().unwrap().clone();
+    let w = SharedWeights::per_player(&s, &[1.0, 1.0, 0.3]).unwrap();
+    let eq = solver.solve(&w, Start::Cold).unwrap();
+    let settings = CertificateSettings::default();
+    let free = certify_solution(solver.game(), &eq, &settings, &[]).unwrap();
+    let compiled = solver.certify(&eq, &settings, &[]).unwrap();
+    assert!(compiled.certified);
+    assert_eq!(compiled.max_improvement(), free.max_improvement());
+    assert_eq!(compiled.max_kkt_residual(), free.max_kkt_residual());
+    // After a parameter update the compiled structure has the new bounds.
+    solver.update_params(|g| g.x0 = [0.0, 0.3, 0.9]).unwrap();
+    let moved = solver.solve(&w, Start::Cold).unwrap();
+    assert!(solver.certify(&moved, &settings, &[]).unwrap().certified);
+}

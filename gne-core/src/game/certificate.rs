@@ -191,11 +191,23 @@ pub fn certify_solution<G: Game>(
     settings: &CertificateSettings,
     extra_starts: &[Vec<f64>],
 ) -> Result<Certificate, GameError> {
+    let structure = game.structure()?;
+    structure.validate()?;
+    certify_with_structure(game, &structure, solution, settings, extra_starts)
+}
+
+/// [`certify_solution`] with the game's structure at hand (a compiled
+/// solver's, [`GameSolver::certify`](super::GameSolver::certify)).
+pub(crate) fn certify_with_structure<G: Game>(
+    game: &G,
+    structure: &GameStructure<G::Key>,
+    solution: &GameSolution,
+    settings: &CertificateSettings,
+    extra_starts: &[Vec<f64>],
+) -> Result<Certificate, GameError> {
     if solution.is_relaxed() {
         return Err(GameError::Relaxed);
     }
-    let structure = game.structure()?;
-    structure.validate()?;
     if solution.players != structure.players || solution.sigma.len() != structure.num_shared() {
         return Err(GameError::Structure(
             "the solution does not belong to the game's current structure; certify it with the \
@@ -223,7 +235,7 @@ pub fn certify_solution<G: Game>(
         (!solution.shared_penalties.is_empty()).then_some(&solution.shared_penalties[..]);
     certify(
         game,
-        &structure,
+        structure,
         &solution.x,
         Some(&multipliers),
         penalties,

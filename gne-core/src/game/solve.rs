@@ -358,6 +358,30 @@ impl<G: Game> GameSolver<G> {
         self.cache.as_mut().expect("refreshed").shifted(previous)
     }
 
+    /// [`certify_solution`](super::certify_solution) on the compiled
+    /// structure (with the current parameters' bounds), without building
+    /// the structure again.
+    ///
+    /// # Errors
+    /// As [`certify_solution`](super::certify_solution), and as
+    /// [`GameSolver::structure`].
+    pub fn certify(
+        &mut self,
+        solution: &GameSolution,
+        settings: &super::CertificateSettings,
+        extra_starts: &[Vec<f64>],
+    ) -> Result<super::Certificate, GameError> {
+        self.refresh()?;
+        let cache = self.cache.as_ref().expect("refreshed");
+        super::certificate::certify_with_structure(
+            &self.game,
+            &cache.structure,
+            solution,
+            settings,
+            extra_starts,
+        )
+    }
+
     /// The settings.
     pub fn settings(&self) -> &GameSolverSettings {
         &self.settings

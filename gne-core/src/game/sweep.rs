@@ -6,7 +6,7 @@
 
 use super::{
     Certificate, CertificateSettings, Game, GameError, GameSolution, GameSolver, SharedWeights,
-    Start, certify_solution,
+    Start,
 };
 
 /// What a [`sweep`] does besides the forward pass.
@@ -279,14 +279,12 @@ fn run_pass<G: Game>(
 }
 
 fn certify<G: Game>(
-    solver: &GameSolver<G>,
+    solver: &mut GameSolver<G>,
     solution: &GameSolution,
     settings: &SweepSettings,
 ) -> Result<Option<Certificate>, GameError> {
     match &settings.certificate {
-        Some(cs) if solution.is_solved() => {
-            Ok(Some(certify_solution(solver.game(), solution, cs, &[])?))
-        }
+        Some(cs) if solution.is_solved() => Ok(Some(solver.certify(solution, cs, &[])?)),
         _ => Ok(None),
     }
 }

@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use gne_core::game::{
     CertificateSettings, GameError, GameSolution, GameSolver, SharedWeights, Start, SweepPass,
-    SweepSettings, certify_solution, sweep,
+    SweepSettings, sweep,
 };
 
 use super::game::{DEFAULT_HORIZON, RacingGame};
@@ -307,7 +307,7 @@ pub fn run_sweep(config: &SweepConfig) -> Result<SweepReport, GameError> {
             (true, Some(&(_, _, improvement, ok))) => Some((improvement, ok)),
             (true, None) => {
                 let certifying = std::time::Instant::now();
-                let c = certify_solution(solver.game(), &solution, &certificate, &extra)?;
+                let c = solver.certify(&solution, &certificate, &extra)?;
                 certify_time += certifying.elapsed();
                 let entry = (Some(c.max_improvement()), c.certified);
                 certified.push((alpha, solution.x.clone(), entry.0, entry.1));
