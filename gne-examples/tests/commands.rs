@@ -4,7 +4,10 @@
 //! period by period and sub-step by sub-step, studies against counts and
 //! statistics recomputed here from `races.jsonl`.
 
-use std::path::{Path, PathBuf};
+mod support;
+use support::*;
+
+use std::path::Path;
 use std::process::Command;
 
 use gne_core::game::{GameSolver, SharedWeights, Start};
@@ -13,7 +16,6 @@ use gne_examples::racing::RacingGame;
 use gne_examples::racing::game::{BETA_U, DT};
 use gne_examples::racing::plan::zero_input_rollout;
 use gne_examples::sim::{RaceRecord, SolveOutcome};
-use gne_examples::stats::{Z_95, wilson_interval};
 use gne_examples::study::{RaceLine, StudyConfig, StudySummary, draw_initial};
 use gne_examples::track::Track;
 use serde_json::Value;
@@ -34,12 +36,6 @@ fn run_ok(args: &[&str]) -> String {
         String::from_utf8_lossy(&out.stderr)
     );
     String::from_utf8(out.stdout).expect("UTF-8 output")
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gne-commands-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
 }
 
 fn read_json(path: &Path) -> Value {
@@ -322,41 +318,6 @@ fn race_json_is_the_plant_run_under_the_recorded_inputs() {
 }
 
 // --------------------------------------------------------------- studies
-
-/// `C(n, k)` exactly, in integers.
-fn choose(n: u64, k: u64) -> u128 {
-    (0..k).fold(1u128, |c, i| c * (n - i) as u128 / (i + 1) as u128)
-}
-
-/// Exact two-sided McNemar p-value by an integer binomial sum.
-fn mcnemar_by_integers(b: u64, c: u64) -> f64 {
-    let n = b + c;
-    let tail: u128 = (0..=b.min(c)).map(|k| choose(n, k)).sum();
-    (2.0 * tail as f64 / 2f64.powi(n as i32)).min(1.0)
-}
-
-/// Each end of a Wilson interval strictly inside (0, 1) solves the score
-/// equation `(p_hat - p)^2 = z^2 p (1 - p) / n`; an end at 0 or 1 only at 0
-/// or n successes.
-fn check_wilson(ci: [f64; 2], wins: usize, races: usize) {
-    assert_eq!(
-        ci,
-        wilson_interval(wins as u64, races as u64, Z_95).unwrap()
-    );
-    if races == 0 {
-        return;
-    }
-    let (n, p_hat) = (races as f64, wins as f64 / races as f64);
-    for (p, pinned) in [(ci[0], wins == 0), (ci[1], wins == races)] {
-        if pinned {
-            assert!(p == 0.0 || p == 1.0);
-        } else {
-            let lhs = (p_hat - p).powi(2);
-            let rhs = Z_95 * Z_95 * p * (1.0 - p) / n;
-            assert!((lhs - rhs).abs() < 1e-14, "{wins}/{races}: {p}");
-        }
-    }
-}
 
 /// Type-7 percentile of a sample, by hand.
 fn percentile(mut v: Vec<f64>, level: f64) -> f64 {

@@ -2,6 +2,9 @@
 //! intervals, the score-test equation they invert, exact integer binomial
 //! sums, and hand-computed percentiles.
 
+mod support;
+use support::*;
+
 use gne_examples::stats::{StatsError, Z_95, mcnemar_exact_p, median, percentile, wilson_interval};
 
 /// Newcombe (1998), "Two-sided confidence intervals for the single
@@ -64,18 +67,6 @@ fn wilson_edge_cases() {
         wilson_interval(1, 2, -1.0),
         Err(StatsError::BadQuantile(_))
     ));
-}
-
-/// `C(n, k)` exactly, in integers.
-fn choose(n: u64, k: u64) -> u128 {
-    (0..k).fold(1u128, |c, i| c * (n - i) as u128 / (i + 1) as u128)
-}
-
-/// Exact McNemar p-value by an integer sum, for `n` small enough for `u128`.
-fn mcnemar_by_integers(b: u64, c: u64) -> f64 {
-    let n = b + c;
-    let tail: u128 = (0..=b.min(c)).map(|k| choose(n, k)).sum();
-    (2.0 * tail as f64 / 2f64.powi(n as i32)).min(1.0)
 }
 
 #[test]

@@ -4,75 +4,18 @@
 //! determinism across thread counts, resume after an interruption, and a
 //! cut-short last line.
 
-use std::path::PathBuf;
+mod support;
+use support::*;
+
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use gne_examples::sim::{
-    CAR_1, CAR_2, CarController, ControlStep, ControllerError, JointState, LaneKeeping,
-    SolveOutcome,
+    CAR_1, CAR_2, CarController, ControlStep, ControllerError, JointState, SolveOutcome,
 };
 use gne_examples::study::{
-    ControllerFactory, ControllerRequest, GridConfig, InitialRanges, RACES_FILE, RunOptions,
-    StudyConfig, StudyError, StudySummary, controller_factory, draw_initial, read_races, run_grid,
-    run_study,
+    ControllerRequest, GridConfig, RACES_FILE, RunOptions, StudyConfig, StudyError,
+    controller_factory, draw_initial, read_races, run_grid, run_study,
 };
-use gne_examples::track::Track;
-
-/// Ego acceleration as a function of its alpha: more aggressive, faster.
-fn ego_accel(alpha: f64) -> f64 {
-    0.1 * alpha.powf(-0.3)
-}
-
-/// The paper's study moved to the straight track, with the cars on lanes at
-/// least 0.45 apart (so they never collide).
-fn straight_config(races: usize, seed: u64) -> StudyConfig {
-    let mut config = StudyConfig::paper(races, seed);
-    config.track = Track::straight();
-    config.ranges = InitialRanges {
-        opponent_s: [0.0, 5.0],
-        ego_s_relative: [-1.75, -1.5],
-        opponent_v: [1.0, 2.0],
-        ego_v_relative: [0.25, 0.75],
-        ego_e_y: [-0.3, -0.2],
-        opponent_e_y_relative: [0.45, 0.5],
-    };
-    config
-}
-
-/// Lane keepers: each car holds its starting lane; the opponent coasts,
-/// the ego accelerates by `ego_accel(alpha)`.
-fn lane_keepers(calls: &AtomicUsize) -> impl ControllerFactory + '_ {
-    controller_factory(move |request: &ControllerRequest<'_>| {
-        calls.fetch_add(1, Ordering::Relaxed);
-        let car = request.car;
-        let a = if car == request.config.race.ego {
-            ego_accel(request.alpha)
-        } else {
-            0.0
-        };
-        let mut driver =
-            LaneKeeping::new(&request.config.track, request.initial[car][3], a).for_car(car);
-        driver.v_max = 100.0;
-        Ok(Box::new(driver) as Box<dyn CarController>)
-    })
-}
-
-/// Whether the ego ends ahead, by the closed-form motion.
-fn ego_ahead_by_hand(initial: &JointState, ego_a: f64, t: f64) -> bool {
-    let s = |x: &[f64; 6], a: f64| x[2] + x[0] * t + 0.5 * a * t * t;
-    s(&initial[CAR_2], ego_a) > s(&initial[CAR_1], 0.0)
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gne-study-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn without_wall_time(mut s: StudySummary) -> StudySummary {
-    s.wall_s = 0.0;
-    s
-}
 
 #[test]
 fn draws_follow_the_ranges_and_depend_only_on_seed_and_index() {

@@ -91,3 +91,22 @@ game! {
         }
     }
 }
+
+impl Racing {
+    /// The tests' instance: a constant-curvature track (radius 1.2), car 2
+    /// 1 m behind on the inside, horizon `horizon`.
+    pub fn example(horizon: usize) -> Self {
+        Racing {
+            horizon,
+            dt: 0.1,
+            beta_u: 0.1,
+            d_safe: 0.4,
+            v_max: [3.0, 2.85],
+            init: [
+                [1.5, 0.0, 1.0, 0.0, 1.0, 0.0],
+                [2.5, 0.0, 0.4, 0.05, 0.4, 0.05],
+            ],
+            track: Track { kappa: 1.0 / 1.2 },
+        }
+    }
+}

@@ -5,7 +5,7 @@
 
 use gne_core::game::{Game, GameError, GameSolver, KktRow, SharedWeights, Start};
 use gne_tests::features::Features;
-use gne_tests::racing::{Racing, RacingKey, Track};
+use gne_tests::racing::{Racing, RacingKey};
 
 fn features() -> Features {
     Features {
@@ -14,21 +14,6 @@ fn features() -> Features {
         lim: [2.0, 0.5, 1.5],
         target: 0.3,
         offset: 0,
-    }
-}
-
-fn racing(horizon: usize) -> Racing {
-    Racing {
-        horizon,
-        dt: 0.1,
-        beta_u: 0.1,
-        d_safe: 0.4,
-        v_max: [3.0, 2.85],
-        init: [
-            [1.5, 0.0, 1.0, 0.0, 1.0, 0.0],
-            [2.5, 0.0, 0.4, 0.05, 0.4, 0.05],
-        ],
-        track: Track { kappa: 1.0 / 1.2 },
     }
 }
 
@@ -54,7 +39,10 @@ fn the_shape_is_the_parameters_that_indices_and_ranges_read() {
     assert_eq!(g.shape().unwrap(), h.shape().unwrap());
     h.m = 2;
     assert_ne!(g.shape().unwrap(), h.shape().unwrap());
-    assert_eq!(racing(10).shape().unwrap().to_string(), "horizon = 10");
+    assert_eq!(
+        Racing::example(10).shape().unwrap().to_string(),
+        "horizon = 10"
+    );
 }
 
 #[test]
@@ -69,20 +57,20 @@ fn equal_shapes_have_equal_sparsity() {
         sa.elements.iter().map(|e| &e.key).collect::<Vec<_>>(),
         sb.elements.iter().map(|e| &e.key).collect::<Vec<_>>()
     );
-    let mut c = racing(6);
+    let mut c = Racing::example(6);
     c.init[1][2] = 3.0;
     c.v_max = [2.0, 2.5];
     assert!(
-        racing(6)
+        Racing::example(6)
             .structure()
             .unwrap()
             .same_sparsity(&c.structure().unwrap())
     );
     assert!(
-        !racing(6)
+        !Racing::example(6)
             .structure()
             .unwrap()
-            .same_sparsity(&racing(7).structure().unwrap())
+            .same_sparsity(&Racing::example(7).structure().unwrap())
     );
 }
 
@@ -92,7 +80,7 @@ fn generated_bounds_are_the_structures_bounds() {
     assert_bounds_match(&g);
     g.lim = [0.1, 4.0, 0.0];
     assert_bounds_match(&g);
-    let mut r = racing(5);
+    let mut r = Racing::example(5);
     assert_bounds_match(&r);
     r.init[0] = [2.0, 0.1, -1.0, 0.2, 3.0, 0.3];
     r.v_max = [1.0, f64::INFINITY];
@@ -120,11 +108,11 @@ fn generated_bounds_report_the_errors_the_structure_reports() {
 
 #[test]
 fn a_compiled_game_takes_new_initial_states_without_rebuilding() {
-    let mut solver = GameSolver::new(racing(6));
+    let mut solver = GameSolver::new(Racing::example(6));
     let weights = SharedWeights::per_player(solver.structure().unwrap(), &[1.0, 0.5]).unwrap();
     let first = solver.solve(&weights, Start::Cold).unwrap();
     assert!(first.is_solved());
-    let mut moved = racing(6);
+    let mut moved = Racing::example(6);
     moved.init[0][2] = 1.3;
     moved.init[1][0] = 2.0;
     solver
@@ -153,7 +141,7 @@ fn a_compiled_game_takes_new_initial_states_without_rebuilding() {
 
 #[test]
 fn a_new_horizon_is_refused_until_recompiled() {
-    let mut solver = GameSolver::new(racing(4));
+    let mut solver = GameSolver::new(Racing::example(4));
     let w4 = SharedWeights::normalized(solver.structure().unwrap());
     assert!(solver.solve(&w4, Start::Cold).unwrap().is_solved());
     let err = solver.update_params(|g| g.horizon = 5).unwrap_err();
@@ -202,7 +190,7 @@ fn element_of<K: PartialEq>(s: &gne_core::game::GameStructure<K>, key: &K) -> Op
 #[test]
 fn a_shifted_start_moves_every_stage_and_multiplier_one_stage_on() {
     let n = 5;
-    let mut solver = GameSolver::new(racing(n));
+    let mut solver = GameSolver::new(Racing::example(n));
     let s = solver.structure().unwrap().clone();
     let w = SharedWeights::per_player(&s, &[1.0, 0.5]).unwrap();
     let first = solver.solve(&w, Start::Cold).unwrap();

@@ -6,7 +6,7 @@
 use gne_core::element::{DerivativeOrder, ElementOutput};
 use gne_core::game::{ElementKind, Game, GameError};
 use gne_tests::check::{Points, check_element_derivatives, local};
-use gne_tests::racing::{Racing, RacingKey, Track, rk4_step};
+use gne_tests::racing::{Racing, RacingKey, rk4_step};
 use gne_tests::unicycles::{Unicycles, UnicyclesKey};
 
 fn unicycles(horizon: usize) -> Unicycles {
@@ -180,25 +180,10 @@ fn unicycle_derivatives_agree_with_finite_differences() {
     }
 }
 
-fn racing(horizon: usize) -> Racing {
-    Racing {
-        horizon,
-        dt: 0.1,
-        beta_u: 0.1,
-        d_safe: 0.4,
-        v_max: [3.0, 2.85],
-        init: [
-            [1.5, 0.0, 1.0, 0.0, 1.0, 0.0],
-            [2.5, 0.0, 0.4, 0.05, 0.4, 0.05],
-        ],
-        track: Track { kappa: 1.0 / 1.2 },
-    }
-}
-
 #[test]
 fn racing_structure_follows_the_spec() {
     let n = 10;
-    let game = racing(n);
+    let game = Racing::example(n);
     let s = game.structure().unwrap();
     s.validate().unwrap();
     let per_player = 6 * (n + 1) + 2 * n;
@@ -249,7 +234,7 @@ fn racing_structure_follows_the_spec() {
 
 #[test]
 fn racing_dynamics_is_the_users_rk4_step() {
-    let game = racing(4);
+    let game = Racing::example(4);
     let s = game.structure().unwrap();
     let mut pts = Points::new(23);
     let mut out = ElementOutput::new(14, 6);
@@ -276,12 +261,12 @@ fn racing_dynamics_is_the_users_rk4_step() {
 
 #[test]
 fn invalid_parameters_are_reported_with_their_names() {
-    let err = racing(0).structure().unwrap_err();
+    let err = Racing::example(0).structure().unwrap_err();
     assert!(
         matches!(&err, GameError::InvalidParameter { name, reason } if name == "horizon" && reason.contains("no stages")),
         "{err}"
     );
-    let mut game = racing(3);
+    let mut game = Racing::example(3);
     game.v_max[1] = f64::NAN;
     let err = game.structure().unwrap_err();
     assert!(
@@ -296,7 +281,7 @@ fn invalid_parameters_are_reported_with_their_names() {
         "{err}"
     );
     // A fixed initial speed above the speed limit: the two bounds conflict.
-    let mut game = racing(3);
+    let mut game = Racing::example(3);
     game.v_max[0] = 1.0;
     game.init[0][0] = 1.5;
     let s = game.structure();
@@ -315,7 +300,7 @@ fn invalid_parameters_are_reported_with_their_names() {
 
 #[test]
 fn racing_profile_round_trip() {
-    let game = racing(3);
+    let game = Racing::example(3);
     let s = game.structure().unwrap();
     let x: Vec<f64> = (0..s.num_vars()).map(|v| v as f64).collect();
     let p = game.profile(&x).unwrap();

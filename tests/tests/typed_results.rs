@@ -9,7 +9,7 @@
 
 use gne_core::game::{GameSolver, KktRow, SharedWeights, Start};
 use gne_examples::games::three_cars::ThreeCars;
-use gne_tests::racing::{Racing, Track};
+use gne_tests::racing::Racing;
 
 #[test]
 fn three_cars_read_as_profiles_and_multipliers() {
@@ -44,18 +44,7 @@ fn three_cars_read_as_profiles_and_multipliers() {
 #[test]
 fn racing_multipliers_are_one_entry_per_stage_in_the_kkt_rows() {
     let n = 4;
-    let game = Racing {
-        horizon: n,
-        dt: 0.1,
-        beta_u: 0.1,
-        d_safe: 0.4,
-        v_max: [3.0, 2.85],
-        init: [
-            [1.5, 0.0, 1.0, 0.0, 1.0, 0.0],
-            [2.5, 0.0, 0.4, 0.05, 0.4, 0.05],
-        ],
-        track: Track { kappa: 1.0 / 1.2 },
-    };
+    let game = Racing::example(n);
     let mut solver = GameSolver::new(game);
     let s = solver.structure().unwrap().clone();
     let w = SharedWeights::per_player(&s, &[1.0, 0.5]).unwrap();
@@ -94,10 +83,7 @@ fn racing_multipliers_are_one_entry_per_stage_in_the_kkt_rows() {
     }
     assert_eq!(seen, 2 * 6 * n + n);
     // A solution of another shape is refused.
-    let mut other = GameSolver::new(Racing {
-        horizon: n + 1,
-        ..clone(solver.game())
-    });
+    let mut other = GameSolver::new(Racing::example(n + 1));
     let w5 = SharedWeights::normalized(other.structure().unwrap());
     let sol5 = other.solve(&w5, Start::Cold).unwrap();
     assert!(solver.game().multipliers(&sol5).is_err());
@@ -107,18 +93,4 @@ fn racing_multipliers_are_one_entry_per_stage_in_the_kkt_rows() {
 fn stage_of(label: &str) -> usize {
     let at = label.rfind("k=").expect("a staged element") + 2;
     label[at..].trim_end_matches(']').parse().unwrap()
-}
-
-fn clone(g: &Racing) -> Racing {
-    Racing {
-        horizon: g.horizon,
-        dt: g.dt,
-        beta_u: g.beta_u,
-        d_safe: g.d_safe,
-        v_max: g.v_max,
-        init: g.init,
-        track: Track {
-            kappa: g.track.kappa,
-        },
-    }
 }
