@@ -116,6 +116,23 @@ pub trait Figure {
     }
 }
 
+/// Draws the legend of `chart`'s labelled series, in every figure's style.
+fn draw_legend<'a, DB, CT>(
+    chart: &mut plotters::chart::ChartContext<'a, DB, CT>,
+) -> Result<(), PlotError>
+where
+    DB: plotters::prelude::DrawingBackend + 'a,
+    CT: plotters::coord::CoordTranslate,
+{
+    use plotters::style::{Color, WHITE};
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(AXIS_COLOUR)
+        .draw()
+        .map_err(draw_error)
+}
+
 /// A plotters error as a [`PlotError`].
 fn draw_error<E: std::fmt::Display>(error: E) -> PlotError {
     PlotError::Draw(error.to_string())

@@ -8,7 +8,7 @@ use super::style::{
     AXIS_COLOUR, GRID_COLOUR, NORMALIZED_COLOUR, linear_range, linear_tick_label, log_range,
     log_tick_label, series_colour,
 };
-use super::{Figure, PlotError, check_alpha, check_finite, draw_error};
+use super::{Figure, PlotError, check_alpha, check_finite, draw_error, draw_legend};
 
 /// The costs of one equilibrium.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -114,12 +114,7 @@ impl Figure for CostFigure {
                         });
                 }
                 if !branches.is_empty() || self.normalized.is_some() {
-                    chart
-                        .configure_series_labels()
-                        .background_style(WHITE.mix(0.85))
-                        .border_style(AXIS_COLOUR)
-                        .draw()
-                        .map_err(draw_error)?;
+                    draw_legend(&mut chart)?;
                 }
             }
             root.present().map_err(draw_error)?;

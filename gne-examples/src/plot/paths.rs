@@ -6,9 +6,9 @@ use gne_core::game::{GameSolution, TypedGame};
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::style::{AXIS_COLOUR, Bounds, series_colour};
+use super::style::{Bounds, series_colour};
 use super::track_figures::{panel_size, reasonable_aspect, track_panel};
-use super::{Figure, PlotError, TrackOutline, check_finite, draw_error};
+use super::{Figure, PlotError, TrackOutline, check_finite, draw_error, draw_legend};
 
 /// One player's path.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -152,12 +152,7 @@ impl Figure for PathsFigure {
                 }
             }
             if !self.paths.is_empty() {
-                chart
-                    .configure_series_labels()
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(AXIS_COLOUR)
-                    .draw()
-                    .map_err(draw_error)?;
+                draw_legend(&mut chart)?;
             }
             root.present().map_err(draw_error)?;
         }

@@ -4,7 +4,7 @@ use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::style::{AXIS_COLOUR, AlphaColours, alpha_label, linear_range, linear_tick_label};
-use super::{Figure, PlotError, check_alpha, check_finite, draw_error};
+use super::{Figure, PlotError, check_alpha, check_finite, draw_error, draw_legend};
 
 /// One car's planned speed and steering at one `alpha`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -115,12 +115,7 @@ impl Figure for ProfileFigure {
                         labelled = true;
                     }
                     if labelled && row == 0 {
-                        chart
-                            .configure_series_labels()
-                            .background_style(WHITE.mix(0.85))
-                            .border_style(AXIS_COLOUR)
-                            .draw()
-                            .map_err(draw_error)?;
+                        draw_legend(&mut chart)?;
                     }
                 }
             }

@@ -10,7 +10,7 @@ use super::style::{
     AXIS_COLOUR, AlphaColours, Bounds, CENTERLINE_COLOUR, EDGE_COLOUR, LOSS_COLOUR, WIN_COLOUR,
     alpha_label, linear_tick_label,
 };
-use super::{Figure, PlotError, check_alpha, check_finite, draw_error};
+use super::{Figure, PlotError, check_alpha, check_finite, draw_error, draw_legend};
 use crate::track::Track;
 
 /// The drawable outline of a track: centerline and both edges, as polylines
@@ -248,12 +248,7 @@ impl Figure for TrajectoryFigure {
                 }
             }
             if !labelled.is_empty() {
-                chart
-                    .configure_series_labels()
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(AXIS_COLOUR)
-                    .draw()
-                    .map_err(draw_error)?;
+                draw_legend(&mut chart)?;
             }
             root.present().map_err(draw_error)?;
         }

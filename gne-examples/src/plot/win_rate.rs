@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::style::{
     AXIS_COLOUR, GRID_COLOUR, linear_tick_label, log_range, log_tick_label, series_colour,
 };
-use super::{Figure, PlotError, check_alpha, check_finite, draw_error};
+use super::{Figure, PlotError, check_alpha, check_finite, draw_error, draw_legend};
 
 /// One cell of a study grid.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -131,12 +131,7 @@ impl Figure for WinRateFigure {
                     .map_err(draw_error)?;
             }
             if count > 0 {
-                chart
-                    .configure_series_labels()
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(AXIS_COLOUR)
-                    .draw()
-                    .map_err(draw_error)?;
+                draw_legend(&mut chart)?;
             }
             root.present().map_err(draw_error)?;
         }
