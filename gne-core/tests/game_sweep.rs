@@ -5,8 +5,8 @@ mod common;
 
 use common::*;
 use gne_core::game::{
-    Game, GameSolver, GameSolverSettings, SharedWeights, Start, SweepPass, SweepSettings,
-    continuation, sweep,
+    CertificateSettings, Game, GameSolver, GameSolverSettings, SharedWeights, Start, SweepPass,
+    SweepSettings, continuation, multi_start, sweep,
 };
 use gne_core::solver::StepKind;
 
@@ -176,4 +176,37 @@ fn continuation_follows_a_runtime_parameter_both_ways() {
     // served every point.
     assert_eq!(solver.game().x0[2], 0.75);
     assert_eq!(solver.rebuilds(), 1);
+}
+
+#[test]
+fn multi_start_keeps_each_distinct_equilibrium_once() {
+    // Harker's game at alpha = 20 has three solutions (Harker 1991): (5, 9),
+    // (10, 5) and (t, 15 - t) on the segment, t = 9.0795.
+    let mut solver = GameSolver::new(Harker);
+    let s = solver.structure().unwrap().clone();
+    let weights = SharedWeights::per_player(&s, &[1.0, 20.0]).unwrap();
+    let starts = [[5.5, 8.5], [9.9, 5.1], [4.0, 9.5], [9.1, 5.9], [9.95, 5.05]];
+    let starts: Vec<Start<'_>> = starts.iter().map(|x| Start::Primal(x)).collect();
+    let found = multi_start(
+        &mut solver,
+        &weights,
+        &starts,
+        Some(&CertificateSettings::default()),
+    )
+    .unwrap();
+    let t = 9.0795;
+    let want = [(5.0, 9.0), (10.0, 5.0), (t, 15.0 - t)];
+    assert_eq!(
+        found.len(),
+        3,
+        "{:?}",
+        found.iter().map(|f| &f.solution.x).collect::<Vec<_>>()
+    );
+    for (f, (x1, x2)) in found.iter().zip(want) {
+        assert!((f.solution.x[0] - x1).abs() < 1e-3 && (f.solution.x[1] - x2).abs() < 1e-3);
+        assert!(f.certificate.as_ref().is_some_and(|c| c.certified));
+    }
+    assert_eq!(found[0].starts, [0, 2]);
+    assert_eq!(found[1].starts, [1, 4]);
+    assert_eq!(found[2].starts, [3]);
 }

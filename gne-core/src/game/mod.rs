@@ -113,7 +113,9 @@ pub use penalty::SharedPenalty;
 pub use shape::{GameShape, ShapeValue};
 pub use solution::{BlockValues, ElementFailure, GameSolution};
 pub use solve::{GameSolver, GameSolverSettings, Start, solve_game};
-pub use sweep::{Sweep, SweepPass, SweepPoint, SweepSettings, continuation, sweep};
+pub use sweep::{
+    FoundPoint, Sweep, SweepPass, SweepPoint, SweepSettings, continuation, multi_start, sweep,
+};
 pub use weights::SharedWeights;
 
 pub(crate) use validate::{copy_bounds, validate_bounds};

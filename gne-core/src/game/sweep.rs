@@ -2,7 +2,8 @@
 //! `alpha`, [`sweep`]) or values of any runtime parameter
 //! ([`continuation`]) — warm-starting each solve from its neighbour's
 //! solution, forward and backward, so that callers can follow and group
-//! branches of equilibria.
+//! branches of equilibria; and [`multi_start`], the distinct points a list
+//! of starts reaches.
 
 use super::{
     Certificate, CertificateSettings, Game, GameError, GameSolution, GameSolver, SharedWeights,
@@ -287,4 +288,65 @@ fn certify<G: Game>(
         Some(cs) if solution.is_solved() => Ok(Some(solver.certify(solution, cs, &[])?)),
         _ => Ok(None),
     }
+}
+
+/// One distinct point found by [`multi_start`].
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct FoundPoint {
+    /// The first solve that reached it.
+    pub solution: GameSolution,
+    /// Indices of every start that reached it.
+    pub starts: Vec<usize>,
+    /// Its certificate, if asked for.
+    pub certificate: Option<Certificate>,
+}
+
+/// Solves `solver`'s game with `weights` from each of `starts` and keeps
+/// the distinct converged points (primal points within
+/// `1e-6 (1 + |x|)` of each other are one), in order of discovery, each
+/// with the starts that reached it and, with `certificate` settings, its
+/// certificate: a non-convex game's several equilibria, and the stationary
+/// points that are none (docs/starts.md).
+///
+/// # Errors
+/// The first [`GameError`] of a solve or certificate (a start of the wrong
+/// length); solves that do not converge are left out, not errors.
+pub fn multi_start<G: Game>(
+    solver: &mut GameSolver<G>,
+    weights: &SharedWeights,
+    starts: &[Start<'_>],
+    certificate: Option<&CertificateSettings>,
+) -> Result<Vec<FoundPoint>, GameError> {
+    let mut found: Vec<FoundPoint> = Vec::new();
+    for (k, start) in starts.iter().enumerate() {
+        let solution = solver.solve(weights, *start)?;
+        if !solution.is_solved() {
+            continue;
+        }
+        if let Some(known) = found
+            .iter_mut()
+            .find(|f| same_point(&f.solution.x, &solution.x))
+        {
+            known.starts.push(k);
+            continue;
+        }
+        let certificate = match certificate {
+            Some(cs) => Some(solver.certify(&solution, cs, &[])?),
+            None => None,
+        };
+        found.push(FoundPoint {
+            solution,
+            starts: vec![k],
+            certificate,
+        });
+    }
+    Ok(found)
+}
+
+/// Whether two primal points are one (to solver accuracy).
+fn same_point(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(x, y)| (x - y).abs() <= 1e-6 * (1.0 + x.abs()))
 }
