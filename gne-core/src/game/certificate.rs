@@ -64,7 +64,12 @@ pub struct CertificateSettings {
     /// (`rescale_ratio: None`): the several starts are the certificate's own
     /// search. Most random starts are far from dynamic feasibility and fail;
     /// restarting them made a racing sweep's certificates 3.5x slower, and
-    /// rescaling them 1.6x slower, without changing a verdict.
+    /// rescaling them 1.6x slower, without changing a verdict. The progress
+    /// watchdog (`progress_iterations: 20`: an attempt whose best residual
+    /// has not halved in 20 iterations stops) ends those failing starts
+    /// early: the racing sweeps' certificates take 0.44-0.54x the time in
+    /// two runs, with all 210 verdicts unchanged and every improvement
+    /// within 2e-9 (docs/performance.md).
     pub solver: SolverSettings,
 }
 
@@ -82,6 +87,7 @@ impl Default for CertificateSettings {
                 max_iterations: 200,
                 restarts: Vec::new(),
                 rescale_ratio: None,
+                progress_iterations: 20,
                 ..SolverSettings::default()
             },
         }
