@@ -114,7 +114,8 @@ pub use shape::{GameShape, ShapeValue};
 pub use solution::{BlockValues, ElementFailure, GameSolution};
 pub use solve::{GameSolver, GameSolverSettings, Start, solve_game};
 pub use sweep::{
-    FoundPoint, Sweep, SweepPass, SweepPoint, SweepSettings, continuation, multi_start, sweep,
+    FoundPoint, Sweep, SweepPass, SweepPoint, SweepSettings, continuation, multi_start, same_point,
+    sweep,
 };
 pub use weights::SharedWeights;
 

@@ -343,8 +343,16 @@ pub fn multi_start<G: Game>(
     Ok(found)
 }
 
-/// Whether two primal points are one (to solver accuracy).
-fn same_point(a: &[f64], b: &[f64]) -> bool {
+/// Whether two primal points are the same point to solver accuracy: equal
+/// lengths and every entry within `1e-6 (1 + |a_i|)` (how [`multi_start`]
+/// tells distinct equilibria apart).
+///
+/// ```
+/// use gne_core::game::same_point;
+/// assert!(same_point(&[1.0, 2.0], &[1.0 + 1e-8, 2.0]));
+/// assert!(!same_point(&[1.0, 2.0], &[1.0, 2.1]));
+/// ```
+pub fn same_point(a: &[f64], b: &[f64]) -> bool {
     a.len() == b.len()
         && a.iter()
             .zip(b)

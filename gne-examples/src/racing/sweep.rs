@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use gne_core::game::{
     CertificateSettings, GameError, GameSolution, GameSolver, SharedWeights, Start, SweepPass,
-    SweepSettings, sweep,
+    SweepSettings, same_point, sweep,
 };
 
 use super::game::{DEFAULT_HORIZON, RacingGame};
@@ -345,14 +345,6 @@ pub fn run_sweep(config: &SweepConfig) -> Result<SweepReport, GameError> {
         wall_s: began.elapsed().as_secs_f64(),
         certify_s: certify_time.as_secs_f64(),
     })
-}
-
-/// Whether two primal points are the same equilibrium (to solver accuracy).
-fn same_point(a: &[f64], b: &[f64]) -> bool {
-    a.len() == b.len()
-        && a.iter()
-            .zip(b)
-            .all(|(x, y)| (x - y).abs() <= 1e-6 * (1.0 + x.abs()))
 }
 
 /// The equilibria of a sweep, as the paper's figures 2 and 3 show them.
