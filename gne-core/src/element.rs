@@ -32,7 +32,7 @@
 
 use num_dual::DualNum;
 
-use crate::jet::{Jet1, Jet2, Probe};
+use crate::jet::{Jet1, Jet2, Probe, Probe2};
 
 /// A vector function of `K` variables with `M` outputs, generic over the
 /// dual-number type so that it can be evaluated for values, gradients and
@@ -103,6 +103,11 @@ pub struct ElementOutput {
     /// involving `j` can be nonzero. Empty if unknown (more than 64 variables,
     /// or another order).
     sparsity: Vec<(u64, u64)>,
+    /// The nonlinear set the next [`DerivativeOrder::Hessian`] evaluation
+    /// expects (bits of variables; 0: none), see [`Self::expect_nonlinear`].
+    expected_nonlinear: u64,
+    /// The nonlinear set found by the last such evaluation (0 if unknown).
+    found_nonlinear: u64,
 }
 
 impl ElementOutput {
@@ -117,7 +122,49 @@ impl ElementOutput {
             jacobian: vec![0.0; max_outputs * max_vars],
             hessians: vec![0.0; max_outputs * max_vars * max_vars],
             sparsity: Vec::with_capacity(max_outputs),
+            expected_nonlinear: 0,
+            found_nonlinear: 0,
         }
+    }
+
+    /// Tells the next [`DerivativeOrder::Hessian`] evaluation which
+    /// variables (bits) are expected to enter nonlinearly, typically what
+    /// [`found_nonlinear`](Self::found_nonlinear) returned for the same
+    /// element last time. Elements of more than 4
+    /// variables then take one pass instead of two whenever the expectation
+    /// holds (a superset is fine); a wrong one costs the second pass, never
+    /// accuracy. The expectation is used once.
+    ///
+    /// ```
+    /// use gne_core::element::{evaluate, DerivativeOrder, ElementFn, ElementOutput};
+    /// use num_dual::DualNum;
+    ///
+    /// // Nonlinear in v[0] and v[1] only.
+    /// struct F;
+    /// impl ElementFn<6, 1> for F {
+    ///     fn eval<D: DualNum<Primitive = f64> + Copy>(&self, v: &[D; 6]) -> [D; 1] {
+    ///         [v[0].sin() * v[1] + v[2] + v[3] + v[4] + v[5]]
+    ///     }
+    /// }
+    /// let mut out = ElementOutput::new(6, 1);
+    /// let x = [0.5, 2.0, 0.0, 0.0, 0.0, 0.0];
+    /// evaluate(&F, &x, DerivativeOrder::Hessian, &mut out).unwrap();
+    /// assert_eq!(out.found_nonlinear(), 0b11);
+    /// let first = out.hessian(0, 0, 1);
+    /// out.expect_nonlinear(out.found_nonlinear());
+    /// evaluate(&F, &x, DerivativeOrder::Hessian, &mut out).unwrap();
+    /// assert_eq!((out.hessian(0, 0, 1), out.hessian_vars()), (first, &[0, 1][..]));
+    /// ```
+    pub fn expect_nonlinear(&mut self, vars: u64) {
+        self.expected_nonlinear = vars;
+    }
+
+    /// The variables (bits) that entered the last
+    /// [`DerivativeOrder::Hessian`] evaluation nonlinearly, if it was of an
+    /// element with more than 4 and at most 64
+    /// variables (0 otherwise, and after other orders).
+    pub fn found_nonlinear(&self) -> u64 {
+        self.found_nonlinear
     }
 
     /// Output `c`'s structural sparsity from the last
@@ -183,6 +230,11 @@ impl ElementOutput {
     /// `d output_c / d var_j`.
     pub fn jacobian(&self, c: usize, j: usize) -> f64 {
         self.jacobian[c * self.vars + j]
+    }
+
+    /// The whole Jacobian, row-major: entry `(c, j)` at `c * vars() + j`.
+    pub fn jacobian_rows(&self) -> &[f64] {
+        &self.jacobian[..self.outputs * self.vars]
     }
 
     /// `d2 output_c / d var_i d var_j` (zero outside [`hessian_vars`](Self::hessian_vars)).
@@ -293,11 +345,14 @@ impl ElementOutput {
 
     /// Stores the leading `|S| x |S|` block of each jet's Hessian (the jets
     /// were seeded with the nonlinear variables in the leading directions).
-    fn store_hessians<const C: usize, const M: usize>(&mut self, r: &[Jet2<C>; M]) {
+    fn store_hessians<'a, const C: usize>(
+        &mut self,
+        hessians: impl Iterator<Item = &'a [[f64; C]; C]>,
+    ) {
         let s = self.hessian_vars.len();
-        for (c, rc) in r.iter().enumerate() {
+        for (c, hess) in hessians.enumerate() {
             let block = &mut self.hessians[c * s * s..(c + 1) * s * s];
-            for (dst, row) in block.chunks_exact_mut(s.max(1)).zip(&rc.hess) {
+            for (dst, row) in block.chunks_exact_mut(s.max(1)).zip(hess) {
                 dst.copy_from_slice(&row[..s]);
             }
         }
@@ -355,10 +410,12 @@ first_order!(Jet1, Jet2, Probe);
 /// `L` trailing linear variables (coefficients `a`, values `linear`).
 ///
 /// Second order: elements of at most [`DIRECT_SECOND_ORDER`] variables (or
-/// more than 64) in one [`Jet2<N>`] pass. Larger ones in two: a [`Probe`]
-/// for the values, the Jacobian and the nonlinear set `S`, then a [`Jet2`]
-/// seeded only with `S` (4, 6 or 8 directions); a `Jet2<N>` only if `S` is
-/// larger.
+/// more than 64) in one [`Jet2<N>`] pass. Larger ones with an expected
+/// nonlinear set of at most 8 variables ([`ElementOutput::expect_nonlinear`])
+/// in one [`Probe2`] pass seeded with it, if the set found lies inside it.
+/// Otherwise in two: a [`Probe`] for the values, the Jacobian and the
+/// nonlinear set `S`, then a [`Jet2`] seeded only with `S` (4, 6 or 8
+/// directions); a `Jet2<N>` only if `S` is larger.
 fn evaluate_parts<const N: usize, const L: usize, const M: usize, F>(
     f: F,
     x: &[f64],
@@ -371,6 +428,8 @@ where
     F: Evaluator<N, M>,
 {
     out.sparsity.clear();
+    let expected = std::mem::take(&mut out.expected_nonlinear) & low_bits(N);
+    out.found_nonlinear = 0;
     match order {
         DerivativeOrder::Sparsity if N + L <= 64 => {
             let v: [Probe<N>; N] = std::array::from_fn(|i| Probe::variable(x[i], i));
@@ -410,24 +469,110 @@ where
             let r = f.run(&v);
             out.store_first_order::<N, L, M>(&r, a, linear, order);
             out.set_leading_hessian_vars(N);
-            out.store_hessians(&r);
+            out.store_hessians(r.iter().map(|rc| &rc.hess));
+        }
+        DerivativeOrder::Hessian if expected != 0 && expected.count_ones() <= 8 => {
+            match expected.count_ones() {
+                1..=4 => hessians_as_expected::<N, 4, L, M, F>(&f, x, a, linear, expected, out),
+                5..=6 if N >= 6 => {
+                    hessians_as_expected::<N, 6, L, M, F>(&f, x, a, linear, expected, out)
+                }
+                _ if N >= 8 => {
+                    hessians_as_expected::<N, 8, L, M, F>(&f, x, a, linear, expected, out)
+                }
+                _ => hessians_as_expected::<N, N, L, M, F>(&f, x, a, linear, expected, out),
+            }
         }
         DerivativeOrder::Hessian => {
             let v: [Probe<N>; N] = std::array::from_fn(|i| Probe::variable(x[i], i));
             let probe = f.run(&v);
             out.store_first_order::<N, L, M>(&probe, a, linear, order);
             let mask = probe.iter().fold(0, |m, p| m | p.nonlinear);
-            out.set_hessian_vars(mask, N + L);
-            match mask.count_ones() {
-                0 => {}
-                1..=4 => hessians_over_subset::<N, 4, M, F>(&f, x, out),
-                5..=6 if N > 6 => hessians_over_subset::<N, 6, M, F>(&f, x, out),
-                7..=8 if N > 8 => hessians_over_subset::<N, 8, M, F>(&f, x, out),
-                _ => hessians_over_subset::<N, N, M, F>(&f, x, out),
-            }
+            hessians_over(&f, x, mask, out);
         }
     }
     out.check_finite(order)
+}
+
+/// The low `n` bits set.
+fn low_bits(n: usize) -> u64 {
+    if n >= 64 { u64::MAX } else { (1 << n) - 1 }
+}
+
+/// Sets `out`'s nonlinear set to `mask` and fills its Hessians with a
+/// `Jet2` pass over it (as few directions as fit).
+fn hessians_over<const N: usize, const M: usize, F: Evaluator<N, M>>(
+    f: &F,
+    x: &[f64],
+    mask: u64,
+    out: &mut ElementOutput,
+) {
+    out.found_nonlinear = mask;
+    out.set_hessian_vars(mask, out.vars);
+    match mask.count_ones() {
+        0 => {}
+        1..=4 => hessians_over_subset::<N, 4, M, F>(f, x, out),
+        5..=6 if N > 6 => hessians_over_subset::<N, 6, M, F>(f, x, out),
+        7..=8 if N > 8 => hessians_over_subset::<N, 8, M, F>(f, x, out),
+        _ => hessians_over_subset::<N, N, M, F>(f, x, out),
+    }
+}
+
+/// Second order in one [`Probe2`] pass with the `expected` nonlinear set
+/// (at most `C` variables) seeded in the leading directions, the other
+/// variables after them. If the set found lies inside the expected one, the
+/// Hessians among the expected variables are complete; otherwise a `Jet2`
+/// pass over the set found follows.
+fn hessians_as_expected<const N: usize, const C: usize, const L: usize, const M: usize, F>(
+    f: &F,
+    x: &[f64],
+    a: &[[f64; L]; M],
+    linear: &[f64],
+    expected: u64,
+    out: &mut ElementOutput,
+) where
+    F: Evaluator<N, M>,
+{
+    // direction[i]: the expected variables first, in increasing order.
+    let mut direction = [0usize; N];
+    let (mut lead, mut rest) = (0, expected.count_ones() as usize);
+    for (i, d) in direction.iter_mut().enumerate() {
+        let slot = if expected >> i & 1 == 1 {
+            &mut lead
+        } else {
+            &mut rest
+        };
+        *d = *slot;
+        *slot += 1;
+    }
+    // Filled in place (see `hessians_over_subset`).
+    let mut v = [Probe2::<N, C>::constant(0.0); N];
+    for (i, vi) in v.iter_mut().enumerate() {
+        vi.re = x[i];
+        vi.grad[direction[i]] = 1.0;
+        vi.depends = 1 << i;
+    }
+    let r = f.run(&v);
+    let k = N + L;
+    out.vars = k;
+    out.outputs = M;
+    for (c, (rc, ac)) in r.iter().zip(a).enumerate() {
+        let linear_part: f64 = ac.iter().zip(linear).map(|(a, x)| a * x).sum();
+        out.values[c] = rc.re + linear_part;
+        let row = &mut out.jacobian[c * k..(c + 1) * k];
+        for (dst, &d) in row[..N].iter_mut().zip(&direction) {
+            *dst = rc.grad[d];
+        }
+        row[N..].copy_from_slice(ac);
+    }
+    let found = r.iter().fold(0, |m, p| m | p.nonlinear);
+    if found & !expected != 0 {
+        hessians_over(f, x, found, out);
+        return;
+    }
+    out.set_hessian_vars(expected, k);
+    out.store_hessians(r.iter().map(|rc| &rc.hess));
+    out.found_nonlinear = found;
 }
 
 /// Second derivatives among `out`'s nonlinear set from a `Jet2<C>` pass in
@@ -450,7 +595,7 @@ fn hessians_over_subset<const N: usize, const C: usize, const M: usize, F>(
             vi.grad[p] = 1.0;
         }
     }
-    out.store_hessians(&f.run(&v));
+    out.store_hessians(f.run(&v).iter().map(|rc| &rc.hess));
 }
 
 /// A function generic over the dual type (an element or its nonlinear part).
@@ -760,15 +905,32 @@ mod tests {
     /// `Jet2<8>` or `Jet2<K>`, nonlinear sets in any position) gives the
     /// Hessians of an all-directions `Jet2<K>` evaluation.
     fn check_ring<const K: usize>(set: &[usize]) {
+        check_ring_expecting::<K>(set, 0);
+    }
+
+    /// As `check_ring`, with `expected` as the nonlinear set expected (bits).
+    fn check_ring_expecting<const K: usize>(set: &[usize], expected: u64) {
         let ring = Ring::<K> { set: set.to_vec() };
         let x: [f64; K] = std::array::from_fn(|i| 0.1 + 0.37 * i as f64);
         let mut out = ElementOutput::new(K, 2);
+        out.expect_nonlinear(expected);
         evaluate(&ring, &x, DerivativeOrder::Hessian, &mut out).unwrap();
         let reference = ring.eval(&std::array::from_fn(|i| Jet2::<K>::variable(x[i], i)));
         if K > DIRECT_SECOND_ORDER {
-            let mut sorted = set.to_vec();
-            sorted.sort();
-            assert_eq!(out.hessian_vars(), sorted, "K = {K}, set {set:?}");
+            let mask = set.iter().fold(0u64, |m, &i| m | 1 << i);
+            assert_eq!(out.found_nonlinear(), mask, "K = {K}, set {set:?}");
+            // The expected set is used if it holds the true one and fits.
+            let used = if mask & !expected == 0 && expected.count_ones() <= 8 {
+                expected
+            } else {
+                mask
+            };
+            let vars: Vec<usize> = (0..K).filter(|&i| used >> i & 1 == 1).collect();
+            assert_eq!(
+                out.hessian_vars(),
+                vars,
+                "K = {K}, set {set:?}, expected {expected:b}"
+            );
         }
         for (c, r) in reference.iter().enumerate() {
             assert_eq!(out.value(c), r.re);
@@ -809,5 +971,42 @@ mod tests {
         check_ring::<8>(&[0, 1, 2, 3, 4, 6, 7]); // probe, Jet2<8> = Jet2<K>
         check_ring::<12>(&[11, 2, 5, 7, 9]); // probe, Jet2<8>
         check_ring::<12>(&[0, 1, 2, 3, 4, 5, 6, 7, 8, 10]); // probe, Jet2<12>
+    }
+
+    /// One `Probe2` pass when the expected nonlinear set holds the true
+    /// one (exactly or a superset, in any bucket of directions), the probe
+    /// and a `Jet2` pass when it misses a variable or is too large: the
+    /// same values, Jacobian and Hessians every time.
+    #[test]
+    fn an_expected_nonlinear_set_changes_the_route_not_the_result() {
+        check_ring_expecting::<8>(&[1, 4, 6], 0b0101_0010); // exact, Probe2<8, 4>
+        check_ring_expecting::<8>(&[1, 4, 6], 0b0111_0011); // superset, Probe2<8, 6>
+        check_ring_expecting::<8>(&[1, 4, 6], 0b1111_1111); // superset, Probe2<8, 8>
+        check_ring_expecting::<8>(&[1, 4, 6], 0b0001_0010); // misses 6: Jet2<4> again
+        check_ring_expecting::<5>(&[0, 2, 4], 0b1_1111); // Probe2<5, 5>
+        check_ring_expecting::<12>(&[11, 2, 5, 7, 9], 0b1110_1010_0100); // Probe2<12, 6>
+        check_ring_expecting::<12>(&[11, 2], 0b1111_1111_1111); // 12 expected: two passes
+        check_ring_expecting::<12>(&[0, 1, 2, 3, 4, 5, 6, 7, 8, 10], 0b101_1111_1111); // too many
+        // Bits beyond the element's variables are ignored.
+        check_ring_expecting::<8>(&[1, 4, 6], 0b0101_0010 | 1 << 40);
+    }
+
+    /// An expectation is used once: the next evaluation without one takes
+    /// the probe's two passes, and a first-order evaluation reports none.
+    #[test]
+    fn an_expectation_is_used_once() {
+        let ring = Ring::<8> { set: vec![1, 4, 6] };
+        let x: [f64; 8] = std::array::from_fn(|i| 0.2 + 0.3 * i as f64);
+        let mut out = ElementOutput::new(8, 2);
+        out.expect_nonlinear(0xff);
+        evaluate(&ring, &x, DerivativeOrder::Hessian, &mut out).unwrap();
+        assert_eq!(out.hessian_vars().len(), 8);
+        evaluate(&ring, &x, DerivativeOrder::Hessian, &mut out).unwrap();
+        assert_eq!(out.hessian_vars(), &[1, 4, 6]);
+        out.expect_nonlinear(0xff);
+        evaluate(&ring, &x, DerivativeOrder::Gradient, &mut out).unwrap();
+        assert_eq!(out.found_nonlinear(), 0);
+        evaluate(&ring, &x, DerivativeOrder::Hessian, &mut out).unwrap();
+        assert_eq!(out.hessian_vars(), &[1, 4, 6]);
     }
 }

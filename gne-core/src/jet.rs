@@ -1,7 +1,9 @@
 //! Forward-mode jets: fast dual numbers for the element derivatives.
 //!
 //! [`Jet1<K>`] carries a value and its gradient in `K` directions, and
-//! [`Jet2<K>`] the value, gradient and Hessian. Both implement num-dual's
+//! [`Jet2<K>`] the value, gradient and Hessian. [`Probe<K>`] is a `Jet1`
+//! that also finds which variables enter nonlinearly, and [`Probe2<K, C>`]
+//! a `Probe` with the Hessian in its first `C` directions. All implement num-dual's
 //! [`DualNum`], so every user function written generic over
 //! `D: DualNum<Primitive = f64> + Copy` runs on them unchanged; they are what
 //! [`evaluate`](crate::element::evaluate) uses.
@@ -170,77 +172,51 @@ impl<const K: usize> Jet2<K> {
         j
     }
 
-    /// `f(self)` from `f0 = f(re)`, `f1 = f'(re)`, `f2 = f''(re)`:
-    /// `g = f1 g`, `h = f1 h + f2 g g'`.
-    ///
-    /// Results are built with `from_fn` rather than by copying `self` and
-    /// overwriting: a `Jet2<8>` is 584 bytes, and the copy cost as much as
-    /// the arithmetic.
+    /// `f(self)` from `f0 = f(re)`, `f1 = f'(re)`, `f2 = f''(re)`.
     #[inline]
     fn chain(&self, f0: f64, f1: f64, f2: f64) -> Self {
-        let g = &self.grad;
         Self {
             re: f0,
-            grad: std::array::from_fn(|i| f1 * g[i]),
-            // f2 (g_i g_j), not (f2 g_i) g_j: exactly symmetric.
-            hess: std::array::from_fn(|i| {
-                std::array::from_fn(|j| f1 * self.hess[i][j] + f2 * (g[i] * g[j]))
-            }),
+            grad: first::chain(&self.grad, f1),
+            hess: second::chain(&self.hess, &self.grad, f1, f2),
         }
     }
 
     /// `f(a, b)` from the value, the partials `(fa, fb)` and the second
     /// partials `[faa, fab, fbb]`.
     #[inline]
-    fn chain2(&self, other: &Self, f0: f64, (fa, fb): (f64, f64), second: [f64; 3]) -> Self {
-        let [faa, fab, fbb] = second;
-        let (a, b) = (&self.grad, &other.grad);
+    fn chain2(&self, other: &Self, f0: f64, partials: (f64, f64), second: [f64; 3]) -> Self {
         Self {
             re: f0,
-            grad: std::array::from_fn(|i| fa * a[i] + fb * b[i]),
-            hess: std::array::from_fn(|i| {
-                std::array::from_fn(|j| {
-                    fa * self.hess[i][j]
-                        + fb * other.hess[i][j]
-                        + faa * (a[i] * a[j])
-                        + fab * (a[i] * b[j] + b[i] * a[j])
-                        + fbb * (b[i] * b[j])
-                })
-            }),
+            grad: first::chain2(&self.grad, &other.grad, partials),
+            hess: second::chain2(
+                (&self.hess, &self.grad),
+                (&other.hess, &other.grad),
+                partials,
+                second,
+            ),
         }
     }
 
     #[inline]
     fn mul_jet(&self, other: &Self) -> Self {
         let (a, b) = (self.re, other.re);
-        let (ga, gb) = (&self.grad, &other.grad);
         Self {
             re: a * b,
-            grad: std::array::from_fn(|i| ga[i] * b + gb[i] * a),
-            hess: std::array::from_fn(|i| {
-                std::array::from_fn(|j| {
-                    self.hess[i][j] * b + other.hess[i][j] * a + (ga[i] * gb[j] + gb[i] * ga[j])
-                })
-            }),
+            grad: first::mul(&self.grad, &other.grad, a, b),
+            hess: second::mul((&self.hess, &self.grad), (&other.hess, &other.grad), a, b),
         }
     }
 
-    /// `q = a / b`: `g = (a.g - q b.g) / b`, `h = (a.h - q b.h - g b.g' - b.g g') / b`.
     #[inline]
     fn div_jet(&self, other: &Self) -> Self {
         let q = self.re / other.re;
         let inv = 1.0 / other.re;
-        let gb = &other.grad;
-        let grad: [f64; K] = std::array::from_fn(|i| (self.grad[i] - q * gb[i]) * inv);
+        let grad = first::div(&self.grad, &other.grad, q, inv);
         Self {
             re: q,
             grad,
-            hess: std::array::from_fn(|i| {
-                std::array::from_fn(|j| {
-                    (self.hess[i][j] - q * other.hess[i][j] - (grad[i] * gb[j] + gb[i] * grad[j]))
-                        * inv
-                })
-            }),
+            hess: second::div(&self.hess, (&other.hess, &other.grad), &grad, q, inv),
         }
     }
 
@@ -248,10 +224,8 @@ impl<const K: usize> Jet2<K> {
     fn combine(&self, other: &Self, sign: f64) -> Self {
         Self {
             re: self.re + sign * other.re,
-            grad: std::array::from_fn(|i| self.grad[i] + sign * other.grad[i]),
-            hess: std::array::from_fn(|i| {
-                std::array::from_fn(|j| self.hess[i][j] + sign * other.hess[i][j])
-            }),
+            grad: first::combine(&self.grad, &other.grad, sign),
+            hess: second::combine(&self.hess, &other.hess, sign),
         }
     }
 
@@ -259,14 +233,126 @@ impl<const K: usize> Jet2<K> {
     fn scaled(&self, s: f64) -> Self {
         Self {
             re: self.re * s,
-            grad: std::array::from_fn(|i| self.grad[i] * s),
-            hess: std::array::from_fn(|i| std::array::from_fn(|j| self.hess[i][j] * s)),
+            grad: first::scaled(&self.grad, s),
+            hess: second::scaled(&self.hess, s),
         }
     }
 
     #[inline]
     fn derivatives_zero(&self) -> bool {
         self.grad.iter().all(|&g| g == 0.0) && self.hess.iter().flatten().all(|&h| h == 0.0)
+    }
+}
+
+/// Gradient rules in the style of the second-order jets: results built with
+/// `from_fn` rather than by copying an operand and overwriting it (a
+/// `Jet2<8>` is 584 bytes, and the copy cost as much as the arithmetic).
+mod first {
+    #[inline]
+    pub(super) fn chain<const K: usize>(g: &[f64; K], f1: f64) -> [f64; K] {
+        std::array::from_fn(|i| f1 * g[i])
+    }
+
+    #[inline]
+    pub(super) fn chain2<const K: usize>(
+        a: &[f64; K],
+        b: &[f64; K],
+        (fa, fb): (f64, f64),
+    ) -> [f64; K] {
+        std::array::from_fn(|i| fa * a[i] + fb * b[i])
+    }
+
+    /// The gradient of `a b` from the operands' gradients and values.
+    #[inline]
+    pub(super) fn mul<const K: usize>(ga: &[f64; K], gb: &[f64; K], a: f64, b: f64) -> [f64; K] {
+        std::array::from_fn(|i| ga[i] * b + gb[i] * a)
+    }
+
+    /// The gradient of `q = a / b`: `(a.g - q b.g) / b`, with `inv = 1 / b`.
+    #[inline]
+    pub(super) fn div<const K: usize>(ga: &[f64; K], gb: &[f64; K], q: f64, inv: f64) -> [f64; K] {
+        std::array::from_fn(|i| (ga[i] - q * gb[i]) * inv)
+    }
+
+    #[inline]
+    pub(super) fn combine<const K: usize>(a: &[f64; K], b: &[f64; K], sign: f64) -> [f64; K] {
+        std::array::from_fn(|i| a[i] + sign * b[i])
+    }
+
+    #[inline]
+    pub(super) fn scaled<const K: usize>(g: &[f64; K], s: f64) -> [f64; K] {
+        std::array::from_fn(|i| g[i] * s)
+    }
+}
+
+/// Hessian rules over `C` directions, from Hessians and the gradients in
+/// the same directions; shared by [`Jet2`] and [`Probe2`].
+mod second {
+    type Hess<const C: usize> = [[f64; C]; C];
+
+    /// `f1 h + f2 g g'`.
+    #[inline]
+    pub(super) fn chain<const C: usize>(h: &Hess<C>, g: &[f64; C], f1: f64, f2: f64) -> Hess<C> {
+        // f2 (g_i g_j), not (f2 g_i) g_j: exactly symmetric.
+        std::array::from_fn(|i| std::array::from_fn(|j| f1 * h[i][j] + f2 * (g[i] * g[j])))
+    }
+
+    #[inline]
+    pub(super) fn chain2<const C: usize>(
+        (ha, a): (&Hess<C>, &[f64; C]),
+        (hb, b): (&Hess<C>, &[f64; C]),
+        (fa, fb): (f64, f64),
+        [faa, fab, fbb]: [f64; 3],
+    ) -> Hess<C> {
+        std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                fa * ha[i][j]
+                    + fb * hb[i][j]
+                    + faa * (a[i] * a[j])
+                    + fab * (a[i] * b[j] + b[i] * a[j])
+                    + fbb * (b[i] * b[j])
+            })
+        })
+    }
+
+    /// The Hessian of `a b`: `a.h b + b.h a + a.g b.g' + b.g a.g'`.
+    #[inline]
+    pub(super) fn mul<const C: usize>(
+        (ha, ga): (&Hess<C>, &[f64; C]),
+        (hb, gb): (&Hess<C>, &[f64; C]),
+        a: f64,
+        b: f64,
+    ) -> Hess<C> {
+        std::array::from_fn(|i| {
+            std::array::from_fn(|j| ha[i][j] * b + hb[i][j] * a + (ga[i] * gb[j] + gb[i] * ga[j]))
+        })
+    }
+
+    /// The Hessian of `q = a / b` from the quotient's gradient `gq`:
+    /// `(a.h - q b.h - gq b.g' - b.g gq') / b`, with `inv = 1 / b`.
+    #[inline]
+    pub(super) fn div<const C: usize>(
+        ha: &Hess<C>,
+        (hb, gb): (&Hess<C>, &[f64; C]),
+        gq: &[f64; C],
+        q: f64,
+        inv: f64,
+    ) -> Hess<C> {
+        std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                (ha[i][j] - q * hb[i][j] - (gq[i] * gb[j] + gb[i] * gq[j])) * inv
+            })
+        })
+    }
+
+    #[inline]
+    pub(super) fn combine<const C: usize>(a: &Hess<C>, b: &Hess<C>, sign: f64) -> Hess<C> {
+        std::array::from_fn(|i| std::array::from_fn(|j| a[i][j] + sign * b[i][j]))
+    }
+
+    #[inline]
+    pub(super) fn scaled<const C: usize>(h: &Hess<C>, s: f64) -> Hess<C> {
+        std::array::from_fn(|i| std::array::from_fn(|j| h[i][j] * s))
     }
 }
 
@@ -320,76 +406,58 @@ impl<const K: usize> Probe<K> {
     }
 
     #[inline]
-    fn chain(&self, f0: f64, f1: f64, _f2: f64) -> Self {
-        Self {
-            re: f0,
-            grad: std::array::from_fn(|i| f1 * self.grad[i]),
+    fn sets(&self) -> Sets {
+        Sets {
             depends: self.depends,
-            nonlinear: self.nonlinear | self.depends,
+            nonlinear: self.nonlinear,
         }
     }
 
     #[inline]
-    fn chain2(&self, other: &Self, f0: f64, (fa, fb): (f64, f64), _second: [f64; 3]) -> Self {
-        let depends = self.depends | other.depends;
+    fn with(re: f64, grad: [f64; K], sets: Sets) -> Self {
         Self {
-            re: f0,
-            grad: std::array::from_fn(|i| fa * self.grad[i] + fb * other.grad[i]),
-            depends,
-            nonlinear: self.nonlinear | other.nonlinear | depends,
+            re,
+            grad,
+            depends: sets.depends,
+            nonlinear: sets.nonlinear,
         }
     }
 
-    /// The sets of a product (or quotient, `quotient = true`) of `self` and `other`.
     #[inline]
-    fn product_sets(&self, other: &Self, quotient: bool) -> (u64, u64) {
-        let depends = self.depends | other.depends;
-        let cross = other.depends != 0 && (quotient || self.depends != 0);
-        let nonlinear = self.nonlinear | other.nonlinear | if cross { depends } else { 0 };
-        (depends, nonlinear)
+    fn chain(&self, f0: f64, f1: f64, _f2: f64) -> Self {
+        Self::with(f0, first::chain(&self.grad, f1), self.sets().chain())
+    }
+
+    #[inline]
+    fn chain2(&self, other: &Self, f0: f64, partials: (f64, f64), _second: [f64; 3]) -> Self {
+        let grad = first::chain2(&self.grad, &other.grad, partials);
+        Self::with(f0, grad, self.sets().chain2(other.sets()))
     }
 
     #[inline]
     fn mul_jet(&self, other: &Self) -> Self {
-        let (depends, nonlinear) = self.product_sets(other, false);
-        Self {
-            re: self.re * other.re,
-            grad: std::array::from_fn(|i| self.grad[i] * other.re + other.grad[i] * self.re),
-            depends,
-            nonlinear,
-        }
+        let (a, b) = (self.re, other.re);
+        let grad = first::mul(&self.grad, &other.grad, a, b);
+        Self::with(a * b, grad, self.sets().product(other.sets(), false))
     }
 
     #[inline]
     fn div_jet(&self, other: &Self) -> Self {
-        let (depends, nonlinear) = self.product_sets(other, true);
         let q = self.re / other.re;
-        let inv = 1.0 / other.re;
-        Self {
-            re: q,
-            grad: std::array::from_fn(|i| (self.grad[i] - q * other.grad[i]) * inv),
-            depends,
-            nonlinear,
-        }
+        let grad = first::div(&self.grad, &other.grad, q, 1.0 / other.re);
+        Self::with(q, grad, self.sets().product(other.sets(), true))
     }
 
     #[inline]
     fn combine(&self, other: &Self, sign: f64) -> Self {
-        Self {
-            re: self.re + sign * other.re,
-            grad: std::array::from_fn(|i| self.grad[i] + sign * other.grad[i]),
-            depends: self.depends | other.depends,
-            nonlinear: self.nonlinear | other.nonlinear,
-        }
+        let re = self.re + sign * other.re;
+        let grad = first::combine(&self.grad, &other.grad, sign);
+        Self::with(re, grad, self.sets().sum(other.sets()))
     }
 
     #[inline]
     fn scaled(&self, s: f64) -> Self {
-        Self {
-            re: self.re * s,
-            grad: std::array::from_fn(|i| self.grad[i] * s),
-            ..*self
-        }
+        Self::with(self.re * s, first::scaled(&self.grad, s), self.sets())
     }
 
     #[inline]
@@ -398,12 +466,221 @@ impl<const K: usize> Probe<K> {
     }
 }
 
+/// The first `C` entries of `g` (zero beyond its length).
+#[inline]
+fn lead<const K: usize, const C: usize>(g: &[f64; K]) -> [f64; C] {
+    std::array::from_fn(|i| if i < K { g[i] } else { 0.0 })
+}
+
+/// The structural sets a [`Probe`] or [`Probe2`] carries, and how each
+/// operation combines them.
+#[derive(Clone, Copy)]
+struct Sets {
+    depends: u64,
+    nonlinear: u64,
+}
+
+impl Sets {
+    /// A nonlinear function of one argument: its dependencies become nonlinear.
+    #[inline]
+    fn chain(self) -> Self {
+        Self {
+            depends: self.depends,
+            nonlinear: self.nonlinear | self.depends,
+        }
+    }
+
+    #[inline]
+    fn chain2(self, other: Self) -> Self {
+        let depends = self.depends | other.depends;
+        Self {
+            depends,
+            nonlinear: self.nonlinear | other.nonlinear | depends,
+        }
+    }
+
+    /// A product (or quotient, `quotient = true`): nonlinear in both
+    /// operands' dependencies unless one of them is a constant (a quotient
+    /// only if the divisor is).
+    #[inline]
+    fn product(self, other: Self, quotient: bool) -> Self {
+        let depends = self.depends | other.depends;
+        let cross = other.depends != 0 && (quotient || self.depends != 0);
+        Self {
+            depends,
+            nonlinear: self.nonlinear | other.nonlinear | if cross { depends } else { 0 },
+        }
+    }
+
+    #[inline]
+    fn sum(self, other: Self) -> Self {
+        Self {
+            depends: self.depends | other.depends,
+            nonlinear: self.nonlinear | other.nonlinear,
+        }
+    }
+}
+
+/// A [`Probe`] that also carries the Hessian in its first `C` gradient
+/// directions: one pass gives the values, the whole Jacobian,
+/// the nonlinear set, and the second derivatives among the variables seeded
+/// in those leading directions. (With `C > K` the extra directions are
+/// never seeded and stay zero.)
+///
+/// [`evaluate`](crate::element::evaluate) runs it with the nonlinear set
+/// of the element's previous evaluation seeded first. If the new nonlinear
+/// set lies inside it, the Hessian is complete (second derivatives in any
+/// other variable are structurally zero) and the probe's separate
+/// [`Jet2`] pass is saved; if not, that pass runs over the new set.
+///
+/// ```
+/// use gne_core::jet::Probe2;
+/// use num_dual::DualNum;
+///
+/// // f(x, y, z) = sin(x) y + 3 z, with x and y in the Hessian directions.
+/// let x = Probe2::<3, 2>::seeded(0.5, 0, 0);
+/// let y = Probe2::<3, 2>::seeded(2.0, 1, 1);
+/// let z = Probe2::<3, 2>::seeded(1.0, 2, 2);
+/// let f = x.sin() * y + z * 3.0;
+/// assert_eq!(f.nonlinear, 0b011);
+/// assert_eq!(f.grad[2], 3.0);
+/// assert!((f.hess[0][1] - 0.5f64.cos()).abs() < 1e-15);
+/// assert!((f.hess[0][0] + 2.0 * 0.5f64.sin()).abs() < 1e-15);
+/// ```
+#[derive(Clone, Copy)]
+pub struct Probe2<const K: usize, const C: usize> {
+    /// The value.
+    pub re: f64,
+    /// `d value / d direction_i`.
+    pub grad: [f64; K],
+    /// `d2 value / d direction_i d direction_j` for `i, j < C`.
+    pub hess: [[f64; C]; C],
+    /// Bit `v`: the value depends on variable `v`.
+    pub depends: u64,
+    /// Bit `v`: a second derivative involving variable `v` may be nonzero.
+    pub nonlinear: u64,
+}
+
+impl<const K: usize, const C: usize> Probe2<K, C> {
+    /// A constant.
+    #[inline]
+    pub fn constant(re: f64) -> Self {
+        Self {
+            re,
+            grad: [0.0; K],
+            hess: [[0.0; C]; C],
+            depends: 0,
+            nonlinear: 0,
+        }
+    }
+
+    /// Variable `var` (its bit in the sets, `var < 64`) at `re`, seeded in
+    /// gradient direction `direction` (a Hessian direction if `< C`).
+    #[inline]
+    pub fn seeded(re: f64, var: usize, direction: usize) -> Self {
+        let mut j = Self::constant(re);
+        j.grad[direction] = 1.0;
+        j.depends = 1 << var;
+        j
+    }
+
+    /// The gradient in the Hessian directions (zero in those beyond `K`).
+    #[inline]
+    fn lead(&self) -> [f64; C] {
+        lead(&self.grad)
+    }
+
+    #[inline]
+    fn sets(&self) -> Sets {
+        Sets {
+            depends: self.depends,
+            nonlinear: self.nonlinear,
+        }
+    }
+
+    #[inline]
+    fn with(re: f64, grad: [f64; K], hess: [[f64; C]; C], sets: Sets) -> Self {
+        Self {
+            re,
+            grad,
+            hess,
+            depends: sets.depends,
+            nonlinear: sets.nonlinear,
+        }
+    }
+
+    #[inline]
+    fn chain(&self, f0: f64, f1: f64, f2: f64) -> Self {
+        let hess = second::chain(&self.hess, &self.lead(), f1, f2);
+        Self::with(f0, first::chain(&self.grad, f1), hess, self.sets().chain())
+    }
+
+    #[inline]
+    fn chain2(&self, other: &Self, f0: f64, partials: (f64, f64), second: [f64; 3]) -> Self {
+        let grad = first::chain2(&self.grad, &other.grad, partials);
+        let hess = second::chain2(
+            (&self.hess, &self.lead()),
+            (&other.hess, &other.lead()),
+            partials,
+            second,
+        );
+        Self::with(f0, grad, hess, self.sets().chain2(other.sets()))
+    }
+
+    #[inline]
+    fn mul_jet(&self, other: &Self) -> Self {
+        let (a, b) = (self.re, other.re);
+        let grad = first::mul(&self.grad, &other.grad, a, b);
+        let hess = second::mul(
+            (&self.hess, &self.lead()),
+            (&other.hess, &other.lead()),
+            a,
+            b,
+        );
+        Self::with(a * b, grad, hess, self.sets().product(other.sets(), false))
+    }
+
+    #[inline]
+    fn div_jet(&self, other: &Self) -> Self {
+        let q = self.re / other.re;
+        let inv = 1.0 / other.re;
+        let grad = first::div(&self.grad, &other.grad, q, inv);
+        let hess = second::div(
+            &self.hess,
+            (&other.hess, &other.lead()),
+            &lead(&grad),
+            q,
+            inv,
+        );
+        Self::with(q, grad, hess, self.sets().product(other.sets(), true))
+    }
+
+    #[inline]
+    fn combine(&self, other: &Self, sign: f64) -> Self {
+        let re = self.re + sign * other.re;
+        let grad = first::combine(&self.grad, &other.grad, sign);
+        let hess = second::combine(&self.hess, &other.hess, sign);
+        Self::with(re, grad, hess, self.sets().sum(other.sets()))
+    }
+
+    #[inline]
+    fn scaled(&self, s: f64) -> Self {
+        let (grad, hess) = (first::scaled(&self.grad, s), second::scaled(&self.hess, s));
+        Self::with(self.re * s, grad, hess, self.sets())
+    }
+
+    #[inline]
+    fn derivatives_zero(&self) -> bool {
+        self.grad.iter().all(|&g| g == 0.0) && self.hess.iter().flatten().all(|&h| h == 0.0)
+    }
+}
+
 /// Everything num-dual's [`DualNum`] asks of a type, written once for both
 /// jets (and the probe) in terms of their `constant`, `chain`, `chain2`, `mul_jet`,
 /// `div_jet`, `combine` and `scaled`.
 macro_rules! impl_jet {
-    ($jet:ident, $nderiv:expr) => {
-        impl<const K: usize> $jet<K> {
+    ([$($generics:tt)*] $jet:ty, $nderiv:expr) => {
+        impl<$($generics)*> $jet {
             #[inline]
             fn add_re(mut self, r: f64) -> Self {
                 self.re += r;
@@ -411,16 +688,16 @@ macro_rules! impl_jet {
             }
         }
 
-        impl<const K: usize> fmt::Debug for $jet<K> {
+        impl<$($generics)*> fmt::Debug for $jet {
             fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-                f.debug_struct(stringify!($jet))
+                f.debug_struct(std::any::type_name::<Self>())
                     .field("re", &self.re)
                     .field("grad", &self.grad)
                     .finish_non_exhaustive()
             }
         }
 
-        impl<const K: usize> fmt::Display for $jet<K> {
+        impl<$($generics)*> fmt::Display for $jet {
             fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
                 write!(f, "{} + {:?}ε", self.re, self.grad)
             }
@@ -428,63 +705,63 @@ macro_rules! impl_jet {
 
         /// By value only, as num-dual's duals: code that compares takes the
         /// branch the `f64` evaluation takes.
-        impl<const K: usize> PartialEq for $jet<K> {
+        impl<$($generics)*> PartialEq for $jet {
             #[inline]
             fn eq(&self, other: &Self) -> bool {
                 self.re == other.re
             }
         }
 
-        impl<const K: usize> PartialEq<f64> for $jet<K> {
+        impl<$($generics)*> PartialEq<f64> for $jet {
             #[inline]
             fn eq(&self, other: &f64) -> bool {
                 self.re == *other
             }
         }
 
-        impl<const K: usize> PartialOrd for $jet<K> {
+        impl<$($generics)*> PartialOrd for $jet {
             #[inline]
             fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
                 self.re.partial_cmp(&other.re)
             }
         }
 
-        impl<const K: usize> PartialOrd<f64> for $jet<K> {
+        impl<$($generics)*> PartialOrd<f64> for $jet {
             #[inline]
             fn partial_cmp(&self, other: &f64) -> Option<std::cmp::Ordering> {
                 self.re.partial_cmp(other)
             }
         }
 
-        impl<const K: usize> From<f64> for $jet<K> {
+        impl<$($generics)*> From<f64> for $jet {
             #[inline]
             fn from(re: f64) -> Self {
                 Self::constant(re)
             }
         }
 
-        impl<const K: usize> Add for $jet<K> {
+        impl<$($generics)*> Add for $jet {
             type Output = Self;
             #[inline]
             fn add(self, rhs: Self) -> Self {
                 self.combine(&rhs, 1.0)
             }
         }
-        impl<const K: usize> Sub for $jet<K> {
+        impl<$($generics)*> Sub for $jet {
             type Output = Self;
             #[inline]
             fn sub(self, rhs: Self) -> Self {
                 self.combine(&rhs, -1.0)
             }
         }
-        impl<const K: usize> Mul for $jet<K> {
+        impl<$($generics)*> Mul for $jet {
             type Output = Self;
             #[inline]
             fn mul(self, rhs: Self) -> Self {
                 self.mul_jet(&rhs)
             }
         }
-        impl<const K: usize> Div for $jet<K> {
+        impl<$($generics)*> Div for $jet {
             type Output = Self;
             #[inline]
             fn div(self, rhs: Self) -> Self {
@@ -492,7 +769,7 @@ macro_rules! impl_jet {
             }
         }
         /// `a % b = a - b trunc(a / b)`, differentiated where `trunc` is constant.
-        impl<const K: usize> Rem for $jet<K> {
+        impl<$($generics)*> Rem for $jet {
             type Output = Self;
             #[inline]
             fn rem(self, rhs: Self) -> Self {
@@ -503,35 +780,35 @@ macro_rules! impl_jet {
             }
         }
 
-        impl<'a, const K: usize> Add<&'a $jet<K>> for $jet<K> {
+        impl<'a, $($generics)*> Add<&'a $jet> for $jet {
             type Output = Self;
             #[inline]
             fn add(self, rhs: &'a Self) -> Self {
                 self + *rhs
             }
         }
-        impl<'a, const K: usize> Sub<&'a $jet<K>> for $jet<K> {
+        impl<'a, $($generics)*> Sub<&'a $jet> for $jet {
             type Output = Self;
             #[inline]
             fn sub(self, rhs: &'a Self) -> Self {
                 self - *rhs
             }
         }
-        impl<'a, const K: usize> Mul<&'a $jet<K>> for $jet<K> {
+        impl<'a, $($generics)*> Mul<&'a $jet> for $jet {
             type Output = Self;
             #[inline]
             fn mul(self, rhs: &'a Self) -> Self {
                 self * *rhs
             }
         }
-        impl<'a, const K: usize> Div<&'a $jet<K>> for $jet<K> {
+        impl<'a, $($generics)*> Div<&'a $jet> for $jet {
             type Output = Self;
             #[inline]
             fn div(self, rhs: &'a Self) -> Self {
                 self / *rhs
             }
         }
-        impl<'a, const K: usize> Rem<&'a $jet<K>> for $jet<K> {
+        impl<'a, $($generics)*> Rem<&'a $jet> for $jet {
             type Output = Self;
             #[inline]
             fn rem(self, rhs: &'a Self) -> Self {
@@ -539,28 +816,28 @@ macro_rules! impl_jet {
             }
         }
 
-        impl<const K: usize> Add<f64> for $jet<K> {
+        impl<$($generics)*> Add<f64> for $jet {
             type Output = Self;
             #[inline]
             fn add(self, rhs: f64) -> Self {
                 self.add_re(rhs)
             }
         }
-        impl<const K: usize> Sub<f64> for $jet<K> {
+        impl<$($generics)*> Sub<f64> for $jet {
             type Output = Self;
             #[inline]
             fn sub(self, rhs: f64) -> Self {
                 self.add_re(-rhs)
             }
         }
-        impl<const K: usize> Mul<f64> for $jet<K> {
+        impl<$($generics)*> Mul<f64> for $jet {
             type Output = Self;
             #[inline]
             fn mul(self, rhs: f64) -> Self {
                 self.scaled(rhs)
             }
         }
-        impl<const K: usize> Div<f64> for $jet<K> {
+        impl<$($generics)*> Div<f64> for $jet {
             type Output = Self;
             #[inline]
             fn div(self, rhs: f64) -> Self {
@@ -572,7 +849,7 @@ macro_rules! impl_jet {
             }
         }
         /// `a % r`: the derivatives of `a` (the subtracted multiple of `r` is constant).
-        impl<const K: usize> Rem<f64> for $jet<K> {
+        impl<$($generics)*> Rem<f64> for $jet {
             type Output = Self;
             #[inline]
             fn rem(mut self, rhs: f64) -> Self {
@@ -581,7 +858,7 @@ macro_rules! impl_jet {
             }
         }
 
-        impl<const K: usize> Neg for $jet<K> {
+        impl<$($generics)*> Neg for $jet {
             type Output = Self;
             #[inline]
             fn neg(self) -> Self {
@@ -589,68 +866,68 @@ macro_rules! impl_jet {
             }
         }
 
-        impl<const K: usize> AddAssign for $jet<K> {
+        impl<$($generics)*> AddAssign for $jet {
             #[inline]
             fn add_assign(&mut self, rhs: Self) {
                 *self = *self + rhs;
             }
         }
-        impl<const K: usize> SubAssign for $jet<K> {
+        impl<$($generics)*> SubAssign for $jet {
             #[inline]
             fn sub_assign(&mut self, rhs: Self) {
                 *self = *self - rhs;
             }
         }
-        impl<const K: usize> MulAssign for $jet<K> {
+        impl<$($generics)*> MulAssign for $jet {
             #[inline]
             fn mul_assign(&mut self, rhs: Self) {
                 *self = *self * rhs;
             }
         }
-        impl<const K: usize> DivAssign for $jet<K> {
+        impl<$($generics)*> DivAssign for $jet {
             #[inline]
             fn div_assign(&mut self, rhs: Self) {
                 *self = *self / rhs;
             }
         }
-        impl<const K: usize> RemAssign for $jet<K> {
+        impl<$($generics)*> RemAssign for $jet {
             #[inline]
             fn rem_assign(&mut self, rhs: Self) {
                 *self = *self % rhs;
             }
         }
-        impl<const K: usize> AddAssign<f64> for $jet<K> {
+        impl<$($generics)*> AddAssign<f64> for $jet {
             #[inline]
             fn add_assign(&mut self, rhs: f64) {
                 self.re += rhs;
             }
         }
-        impl<const K: usize> SubAssign<f64> for $jet<K> {
+        impl<$($generics)*> SubAssign<f64> for $jet {
             #[inline]
             fn sub_assign(&mut self, rhs: f64) {
                 self.re -= rhs;
             }
         }
-        impl<const K: usize> MulAssign<f64> for $jet<K> {
+        impl<$($generics)*> MulAssign<f64> for $jet {
             #[inline]
             fn mul_assign(&mut self, rhs: f64) {
                 *self = *self * rhs;
             }
         }
-        impl<const K: usize> DivAssign<f64> for $jet<K> {
+        impl<$($generics)*> DivAssign<f64> for $jet {
             #[inline]
             fn div_assign(&mut self, rhs: f64) {
                 *self = *self / rhs;
             }
         }
-        impl<const K: usize> RemAssign<f64> for $jet<K> {
+        impl<$($generics)*> RemAssign<f64> for $jet {
             #[inline]
             fn rem_assign(&mut self, rhs: f64) {
                 self.re %= rhs;
             }
         }
 
-        impl<const K: usize> Zero for $jet<K> {
+        impl<$($generics)*> Zero for $jet {
             #[inline]
             fn zero() -> Self {
                 Self::constant(0.0)
@@ -661,14 +938,14 @@ macro_rules! impl_jet {
             }
         }
 
-        impl<const K: usize> One for $jet<K> {
+        impl<$($generics)*> One for $jet {
             #[inline]
             fn one() -> Self {
                 Self::constant(1.0)
             }
         }
 
-        impl<const K: usize> Num for $jet<K> {
+        impl<$($generics)*> Num for $jet {
             type FromStrRadixErr = <f64 as Num>::FromStrRadixErr;
             /// Parses a constant.
             fn from_str_radix(s: &str, radix: u32) -> Result<Self, Self::FromStrRadixErr> {
@@ -676,7 +953,7 @@ macro_rules! impl_jet {
             }
         }
 
-        impl<const K: usize> Signed for $jet<K> {
+        impl<$($generics)*> Signed for $jet {
             #[inline]
             fn abs(&self) -> Self {
                 if self.re.is_sign_negative() {
@@ -711,7 +988,7 @@ macro_rules! impl_jet {
             }
         }
 
-        impl<const K: usize> Inv for $jet<K> {
+        impl<$($generics)*> Inv for $jet {
             type Output = Self;
             #[inline]
             fn inv(self) -> Self {
@@ -719,28 +996,28 @@ macro_rules! impl_jet {
             }
         }
 
-        impl<const K: usize> Sum for $jet<K> {
+        impl<$($generics)*> Sum for $jet {
             fn sum<I: Iterator<Item = Self>>(iter: I) -> Self {
                 iter.fold(Self::zero(), |a, b| a + b)
             }
         }
-        impl<'a, const K: usize> Sum<&'a $jet<K>> for $jet<K> {
+        impl<'a, $($generics)*> Sum<&'a $jet> for $jet {
             fn sum<I: Iterator<Item = &'a Self>>(iter: I) -> Self {
                 iter.fold(Self::zero(), |a, b| a + *b)
             }
         }
-        impl<const K: usize> Product for $jet<K> {
+        impl<$($generics)*> Product for $jet {
             fn product<I: Iterator<Item = Self>>(iter: I) -> Self {
                 iter.fold(Self::one(), |a, b| a * b)
             }
         }
-        impl<'a, const K: usize> Product<&'a $jet<K>> for $jet<K> {
+        impl<'a, $($generics)*> Product<&'a $jet> for $jet {
             fn product<I: Iterator<Item = &'a Self>>(iter: I) -> Self {
                 iter.fold(Self::one(), |a, b| a * *b)
             }
         }
 
-        impl<const K: usize> FromPrimitive for $jet<K> {
+        impl<$($generics)*> FromPrimitive for $jet {
             fn from_i64(n: i64) -> Option<Self> {
                 Some(Self::constant(n as f64))
             }
@@ -752,7 +1029,7 @@ macro_rules! impl_jet {
             }
         }
 
-        impl<const K: usize> DualStruct for $jet<K> {
+        impl<$($generics)*> DualStruct for $jet {
             type Real = f64;
             type Inner = f64;
             #[inline]
@@ -765,7 +1042,7 @@ macro_rules! impl_jet {
             }
         }
 
-        impl<const K: usize> Mappable<Self> for $jet<K> {
+        impl<$($generics)*> Mappable<Self> for $jet {
             type Output<O> = O;
             #[inline]
             fn map_dual<G: Fn(Self) -> O, O>(self, g: G) -> O {
@@ -773,7 +1050,7 @@ macro_rules! impl_jet {
             }
         }
 
-        impl<const K: usize> DualNum for $jet<K> {
+        impl<$($generics)*> DualNum for $jet {
             type Primitive = f64;
             const NDERIV: usize = $nderiv;
             type InnerDual = f64;
@@ -991,9 +1268,10 @@ macro_rules! impl_jet {
     };
 }
 
-impl_jet!(Jet1, 1);
-impl_jet!(Jet2, 2);
-impl_jet!(Probe, 2);
+impl_jet!([const K: usize] Jet1<K>, 1);
+impl_jet!([const K: usize] Jet2<K>, 2);
+impl_jet!([const K: usize] Probe<K>, 2);
+impl_jet!([const K: usize, const C: usize] Probe2<K, C>, 2);
 
 #[cfg(test)]
 #[allow(clippy::needless_range_loop)]
@@ -1208,6 +1486,42 @@ mod tests {
         assert_eq!(q.nonlinear, 0b11);
         let r = Probe::<2>::variable(1.0, 0) / Probe::<2>::constant(2.0);
         assert_eq!(r.nonlinear, 0);
+    }
+
+    /// `Probe2` with every variable a Hessian direction is `Jet2` (values,
+    /// gradients, Hessians, bit for bit) plus `Probe`'s sets, through every
+    /// kind of operation; with fewer directions its Hessian is `Jet2`'s
+    /// leading block.
+    #[test]
+    fn probe2_is_jet2_with_the_probes_sets() {
+        fn f<T: DualNum<Primitive = f64> + Copy>(v: [T; 3]) -> [T; 3] {
+            let [x, y, z] = v;
+            [
+                (x * y).sin() / (y * y + 1.0) + x.powf(2.5) * y.atan2(x) - (x - y).exp().sqrt(),
+                x.tanh() * 2.0 - y.ln() * z + x.powi(3) / z - (x % 0.3),
+                z * 4.0 - y + x.cbrt().abs() * y.recip(),
+            ]
+        }
+        let x = [0.9, 0.35, 1.7];
+        let jet2 = f(std::array::from_fn(|i| Jet2::<3>::variable(x[i], i)));
+        let probe = f(std::array::from_fn(|i| Probe::<3>::variable(x[i], i)));
+        let full = f(std::array::from_fn(|i| Probe2::<3, 3>::seeded(x[i], i, i)));
+        let lead = f(std::array::from_fn(|i| Probe2::<3, 2>::seeded(x[i], i, i)));
+        for c in 0..3 {
+            assert_eq!(
+                (full[c].re, full[c].grad, full[c].hess),
+                (jet2[c].re, jet2[c].grad, jet2[c].hess)
+            );
+            assert_eq!(
+                (full[c].depends, full[c].nonlinear),
+                (probe[c].depends, probe[c].nonlinear)
+            );
+            for i in 0..2 {
+                assert_eq!(lead[c].hess[i], [jet2[c].hess[i][0], jet2[c].hess[i][1]]);
+            }
+            assert_eq!(lead[c].grad, jet2[c].grad);
+        }
+        assert_eq!(probe[2].nonlinear, 0b011);
     }
 
     #[test]

@@ -67,10 +67,30 @@ struct ElementPlan<K> {
     /// `k x k`: slot of `(holder row a, primal column b)`, `NONE` (a fixed
     /// variable), `PRUNED` (declared linear) or `PROBED` (structurally zero).
     hess_slots: Vec<usize>,
-    /// `m x k`: slot of `(multiplier row c, primal column b)`, `NONE` or `PROBED`.
-    row_slots: Vec<usize>,
-    /// `m x k`: slot of `(holder row a, multiplier column c)`, `NONE` or `PROBED`.
-    col_slots: Vec<usize>,
+    /// The local variables with a stationarity row: `(a, holder_z[a])`.
+    holders: Vec<(usize, usize)>,
+    /// Constraint Jacobian entries in the pattern: `(c k + b, slot of
+    /// (multiplier row c, primal column b))`. Compact lists rather than
+    /// `m x k` slot tables: most entries of a dynamics element are
+    /// structurally zero, and branching on each cost a third of the scatter.
+    row_entries: Vec<(usize, usize)>,
+    /// Their transposes in the pattern: holder row `a`, multiplier column `c`.
+    col_entries: Vec<ColEntry>,
+    /// Indices `c k + b` of every entry the probe found structurally zero:
+    /// a nonzero there is a branch the probe did not take.
+    probed_entries: Vec<usize>,
+}
+
+/// One entry `(holder row a, multiplier column c)` of an element's
+/// transposed constraint Jacobian.
+#[derive(Debug, Clone, Copy)]
+struct ColEntry {
+    /// `c k + a` in the element's Jacobian.
+    index: usize,
+    slot: usize,
+    /// Index of its weight in `KktAssembly::weights`: the shared-multiplier
+    /// weight for shared elements, the trailing 1 otherwise.
+    weight: usize,
 }
 
 /// A cost term, kept for per-player cost evaluation.
@@ -108,6 +128,9 @@ pub(crate) struct KktAssembly<K> {
     out: ElementOutput,
     /// One multiplier-weighted Hessian row, summed over an element's outputs.
     hess_row: Vec<f64>,
+    /// Per plan: the nonlinear set its last second-order evaluation found,
+    /// expected again by the next ([`ElementOutput::expect_nonlinear`]).
+    nonlinear_sets: Vec<u64>,
     last_error: Option<(usize, usize)>,
     /// The element's variable values at `last_error`.
     last_error_inputs: Vec<f64>,
@@ -392,18 +415,41 @@ impl<K: Clone> KktAssembly<K> {
                 }
             }
             let first_mult = layout.element_mult(d.element);
-            let (mut row_slots, mut col_slots) = (vec![NONE; m * k], vec![NONE; m * k]);
+            let holder_player: Vec<usize> = el.vars.iter().map(|&v| owner[v]).collect();
+            let shared_row = layout.element_shared_row(d.element);
+            let (mut row_entries, mut col_entries, mut probed_entries) =
+                (Vec::new(), Vec::new(), Vec::new());
             if d.role != Role::Cost {
+                let num_shared = structure.num_shared();
+                let unit_weight = structure.players.len() * num_shared;
                 for c in 0..m {
-                    for b in 0..k {
+                    for (b, &owner_b) in holder_player.iter().enumerate() {
+                        let index = c * k + b;
                         let present = d.depends(c, b);
-                        row_slots[c * k + b] =
-                            slot_or(first_mult + c, d.local_z[b], present, PROBED);
-                        col_slots[c * k + b] =
-                            slot_or(d.holder_z[b], first_mult + c, present, PROBED);
+                        if d.local_z[b] != NONE && present {
+                            row_entries.push((index, slot(first_mult + c, d.local_z[b])));
+                        }
+                        if d.holder_z[b] != NONE && present {
+                            col_entries.push(ColEntry {
+                                index,
+                                slot: slot(d.holder_z[b], first_mult + c),
+                                weight: if d.role == Role::Shared {
+                                    owner_b * num_shared + shared_row + c
+                                } else {
+                                    unit_weight
+                                },
+                            });
+                        }
+                        if (d.local_z[b] != NONE || d.holder_z[b] != NONE) && !present {
+                            probed_entries.push(index);
+                        }
                     }
                 }
             }
+            let holders = (d.holder_z.iter().enumerate())
+                .filter(|&(_, &r)| r != NONE)
+                .map(|(a, &r)| (a, r))
+                .collect();
             plans.push(ElementPlan {
                 element: d.element,
                 key: el.key.clone(),
@@ -411,12 +457,14 @@ impl<K: Clone> KktAssembly<K> {
                 vars: el.vars.clone(),
                 outputs: m,
                 first_mult,
-                shared_row: layout.element_shared_row(d.element),
-                holder_player: el.vars.iter().map(|&v| owner[v]).collect(),
+                shared_row,
+                holder_player,
                 holder_z: d.holder_z,
+                holders,
                 hess_slots,
-                row_slots,
-                col_slots,
+                row_entries,
+                col_entries,
+                probed_entries,
             });
         }
 
@@ -437,6 +485,7 @@ impl<K: Clone> KktAssembly<K> {
 
         let (lower, upper) = layout.bounds(structure);
         let mut asm = Self {
+            nonlinear_sets: vec![0; plans.len()],
             plans,
             costs,
             labels: structure.elements.iter().map(|e| e.label.clone()).collect(),
@@ -486,6 +535,7 @@ impl<K: Clone> KktAssembly<K> {
             x_local: Vec::new(),
             out: ElementOutput::new(0, 0),
             hess_row: Vec::new(),
+            nonlinear_sets: Vec::new(),
             last_error: None,
             last_error_inputs: Vec::new(),
             probe_violations: Vec::new(),
@@ -590,6 +640,8 @@ impl<K: Clone> KktAssembly<K> {
         } else {
             self.weights.extend_from_slice(weights.values());
         }
+        // The weight of every entry of a constraint that is not shared.
+        self.weights.push(1.0);
         Ok(())
     }
 
@@ -641,8 +693,14 @@ impl<K: Clone> KktAssembly<K> {
             for (b, &v) in plan.vars.iter().enumerate() {
                 self.x_local[b] = self.x_full[v];
             }
-            if let Err(err) = game.eval_element(&plan.key, &self.x_local[..k], order, &mut self.out)
-            {
+            if order == DerivativeOrder::Hessian {
+                self.out.expect_nonlinear(self.nonlinear_sets[p]);
+            }
+            let evaluated = game.eval_element(&plan.key, &self.x_local[..k], order, &mut self.out);
+            if order == DerivativeOrder::Hessian {
+                self.nonlinear_sets[p] = self.out.found_nonlinear();
+            }
+            if let Err(err) = evaluated {
                 if self.last_error.is_none() {
                     self.last_error = Some((plan.element, err.output));
                     self.last_error_inputs.clear();
@@ -793,29 +851,49 @@ fn scatter_residual<K>(
     f: &mut [f64],
 ) {
     if plan.role == Role::Cost {
-        for (a, &r) in plan.holder_z.iter().enumerate() {
-            if r != NONE {
-                f[r] += out.jacobian(0, a);
-            }
+        for &(a, r) in &plan.holders {
+            f[r] += out.jacobian(0, a);
         }
         return;
     }
+    add_constraint_residual(plan, out, z, weights, num_shared, f);
+}
+
+/// The constraint part of [`scatter_residual`]: values to the multiplier
+/// rows (negated for inequalities: `-g(x) >= 0`), `J' y` (weighted for
+/// shared rows) to the stationarity rows. Returns the sign of the values.
+fn add_constraint_residual<K>(
+    plan: &ElementPlan<K>,
+    out: &ElementOutput,
+    z: &[f64],
+    weights: &[f64],
+    num_shared: usize,
+    f: &mut [f64],
+) -> f64 {
     let sign = if plan.role == Role::Equality {
         1.0
     } else {
         -1.0
     };
+    let rows = out.jacobian_rows();
+    let k = plan.vars.len();
     for c in 0..plan.outputs {
         let mrow = plan.first_mult + c;
         let y = z[mrow];
         f[mrow] = sign * out.value(c);
-        for (a, &r) in plan.holder_z.iter().enumerate() {
-            if r != NONE {
-                let w = weight(plan, weights, num_shared, a, c);
-                f[r] += w * y * out.jacobian(c, a);
+        let row = &rows[c * k..(c + 1) * k];
+        if plan.role == Role::Shared {
+            for &(a, r) in &plan.holders {
+                let w = weights[plan.holder_player[a] * num_shared + plan.shared_row + c];
+                f[r] += w * y * row[a];
+            }
+        } else {
+            for &(a, r) in &plan.holders {
+                f[r] += y * row[a];
             }
         }
     }
+    sign
 }
 
 /// The Jacobian values being assembled, and whether an entry outside the
@@ -876,10 +954,8 @@ fn scatter_with_jacobian<K>(
     let nonlinear = out.hessian_vars();
     let s = nonlinear.len();
     if plan.role == Role::Cost {
-        for (a, &r) in plan.holder_z.iter().enumerate() {
-            if r != NONE {
-                f[r] += out.jacobian(0, a);
-            }
+        for &(a, r) in &plan.holders {
+            f[r] += out.jacobian(0, a);
         }
         let h = out.hessian_block(0);
         for (p, &a) in nonlinear.iter().enumerate() {
@@ -893,30 +969,16 @@ fn scatter_with_jacobian<K>(
         }
         return Ok(());
     }
-    let sign = if plan.role == Role::Equality {
-        1.0
-    } else {
-        -1.0
-    };
-    for c in 0..plan.outputs {
-        let mrow = plan.first_mult + c;
-        let y = z[mrow];
-        f[mrow] = sign * out.value(c);
-        for (b, &slot) in plan.row_slots[c * k..(c + 1) * k].iter().enumerate() {
-            // Never PRUNED: a row slot is NONE, PROBED or a position.
-            let _ = jac.add(slot, sign * out.jacobian(c, b));
-        }
-        let col_slots = &plan.col_slots[c * k..(c + 1) * k];
-        for (a, (&r, &col)) in plan.holder_z.iter().zip(col_slots).enumerate() {
-            if r == NONE {
-                continue;
-            }
-            let w = weight(plan, weights, num_shared, a, c);
-            let g = out.jacobian(c, a);
-            f[r] += w * y * g;
-            let _ = jac.add(col, w * g);
-        }
+    let sign = add_constraint_residual(plan, out, z, weights, num_shared, f);
+    let rows = out.jacobian_rows();
+    for &(index, slot) in &plan.row_entries {
+        jac.jac[slot] += sign * rows[index];
     }
+    for e in &plan.col_entries {
+        jac.jac[e.slot] += weights[e.weight] * rows[e.index];
+    }
+    let outside = (plan.probed_entries.iter()).fold(false, |o, &i| o | (rows[i] != 0.0));
+    *jac.outside_probe |= outside;
     let acc = &mut hess_row[..s];
     for (p, &a) in nonlinear.iter().enumerate() {
         if plan.holder_z[a] == NONE {
