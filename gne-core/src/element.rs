@@ -247,6 +247,13 @@ impl ElementOutput {
         self.hessians[(c * s + p) * s + q]
     }
 
+    /// Every output's second derivatives among [`hessian_vars`](Self::hessian_vars):
+    /// the blocks of [`hessian_block`](Self::hessian_block), one after another.
+    pub fn hessian_blocks(&self) -> &[f64] {
+        let s = self.hessian_vars.len();
+        &self.hessians[..self.outputs * s * s]
+    }
+
     /// Output `c`'s second derivatives among [`hessian_vars`](Self::hessian_vars):
     /// row-major `|S| x |S|`, entry `(p, q)` for variables `S[p]`, `S[q]`.
     pub fn hessian_block(&self, c: usize) -> &[f64] {

@@ -980,17 +980,17 @@ fn scatter_with_jacobian<K>(
     let outside = (plan.probed_entries.iter()).fold(false, |o, &i| o | (rows[i] != 0.0));
     *jac.outside_probe |= outside;
     let acc = &mut hess_row[..s];
+    let hessians = out.hessian_blocks();
     for (p, &a) in nonlinear.iter().enumerate() {
         if plan.holder_z[a] == NONE {
             continue;
         }
         acc.fill(0.0);
-        for c in 0..plan.outputs {
+        // Row p of every output's block: `s * s` apart.
+        let rows = hessians[p * s..].chunks(s).step_by(s.max(1));
+        for (c, row) in rows.take(plan.outputs).enumerate() {
             let wy = weight(plan, weights, num_shared, a, c) * z[plan.first_mult + c];
-            for (t, &v) in acc
-                .iter_mut()
-                .zip(&out.hessian_block(c)[p * s..(p + 1) * s])
-            {
+            for (t, &v) in acc.iter_mut().zip(row) {
                 *t += wy * v;
             }
         }
