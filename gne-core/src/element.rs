@@ -32,6 +32,7 @@
 
 use num_dual::DualNum;
 
+use crate::float::all_finite;
 use crate::jet::{Jet1, Jet2, Probe, Probe2};
 
 /// A vector function of `K` variables with `M` outputs, generic over the
@@ -364,22 +365,6 @@ impl ElementOutput {
             }
         }
     }
-}
-
-/// Whether every entry is finite; see [`ElementOutput::check_finite`].
-fn all_finite(v: &[f64]) -> bool {
-    let mut lanes = [0.0f64; 4];
-    let chunks = v.chunks_exact(4);
-    let tail = chunks.remainder();
-    for chunk in chunks {
-        for (l, &x) in lanes.iter_mut().zip(chunk) {
-            *l += x * 0.0;
-        }
-    }
-    for &x in tail {
-        lanes[0] += x * 0.0;
-    }
-    lanes.iter().sum::<f64>() == 0.0
 }
 
 /// The value and gradient of a first-order (or richer) jet.

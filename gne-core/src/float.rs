@@ -19,6 +19,26 @@ pub(crate) fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |m, x| max_keep_nan(m, x.abs()))
 }
 
+/// Whether every entry is finite, in one branch-free pass: `v * 0` is 0 for
+/// finite `v` and NaN otherwise, so a sum of them is 0 exactly when every
+/// entry is finite (four lanes, so that it vectorises; `iter().all` with
+/// `is_finite` branches per entry and cost 3% of a warm racing solve on the
+/// Jacobian's 2 022 entries).
+pub(crate) fn all_finite(v: &[f64]) -> bool {
+    let mut lanes = [0.0f64; 4];
+    let chunks = v.chunks_exact(4);
+    let tail = chunks.remainder();
+    for chunk in chunks {
+        for (l, &x) in lanes.iter_mut().zip(chunk) {
+            *l += x * 0.0;
+        }
+    }
+    for &x in tail {
+        lanes[0] += x * 0.0;
+    }
+    lanes.iter().sum::<f64>() == 0.0
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -30,5 +50,19 @@ mod tests {
         assert_eq!(max_abs(&[1.0, -3.0, 2.0]), 3.0);
         assert_eq!(max_abs(&[]), 0.0);
         assert_eq!(max_abs(&[f64::NEG_INFINITY]), f64::INFINITY);
+    }
+
+    #[test]
+    fn all_finite_sees_every_position_and_kind() {
+        let v: Vec<f64> = (0..11).map(|i| i as f64 - 5.0).collect();
+        assert!(all_finite(&v) && all_finite(&[]));
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for i in 0..v.len() {
+                let mut w = v.clone();
+                w[i] = bad;
+                assert!(!all_finite(&w), "{bad} at {i}");
+            }
+        }
+        assert!(all_finite(&[f64::MAX, -f64::MAX, f64::MIN_POSITIVE]));
     }
 }

@@ -24,6 +24,7 @@ use std::time::Instant;
 use super::fischer::{self, BoundKind, NcpFunction};
 use super::linear::{Factorization, NewtonMatrix, PivotSlot};
 use super::{IterationRecord, SolveStatus, SolverSettings, StepKind};
+use crate::float::all_finite;
 use crate::mcp::{Mcp, natural_residual};
 
 /// Fraction of the way to the boundary that a step may go.
@@ -160,7 +161,7 @@ impl InteriorRun<'_> {
             if interrupted {
                 return (SolveStatus::Interrupted, residual, merit);
             }
-            if !residual.is_finite() || !self.jac.iter().all(|x| x.is_finite()) {
+            if !residual.is_finite() || !all_finite(self.jac) {
                 return (SolveStatus::NonFiniteEvaluation, residual, merit);
             }
             if counts.iterations - first_iteration >= settings.max_iterations {
@@ -191,7 +192,7 @@ impl InteriorRun<'_> {
                 problem.residual_and_jacobian(self.z, self.f, self.jac);
                 counts.residuals += 1;
                 counts.jacobians += 1;
-                if self.f.iter().all(|x| x.is_finite()) {
+                if all_finite(self.f) {
                     break;
                 }
                 if trials > MAX_NON_FINITE_HALVINGS {

@@ -12,7 +12,7 @@ use faer::{Conj, MatMut, Par};
 use super::SolverError;
 use super::pivoting::PivotingLu;
 use super::refactor::{FactorValues, StaticLu};
-use crate::float::max_abs;
+use crate::float::{all_finite, max_abs};
 use crate::mcp::JacobianPattern;
 
 /// Why a Newton system gave no usable solution.
@@ -316,7 +316,7 @@ impl NewtonMatrix {
         self.sequences[self.slot]
             .refactor
             .solve(rhs, &mut self.scratch);
-        if rhs.iter().all(|x| x.is_finite()) {
+        if all_finite(rhs) {
             Ok(Factorization::Pivoted)
         } else {
             Err(LinearFailure::NonFinite)
@@ -344,7 +344,7 @@ impl NewtonMatrix {
         self.sequences[self.slot]
             .refactor
             .solve(rhs, &mut self.scratch);
-        if rhs.iter().all(|x| x.is_finite()) {
+        if all_finite(rhs) {
             Ok(())
         } else {
             Err(LinearFailure::NonFinite)
@@ -368,7 +368,7 @@ impl NewtonMatrix {
         self.sequences[self.slot]
             .refactor
             .solve_transposed(rhs, &mut self.scratch);
-        if rhs.iter().all(|x| x.is_finite()) {
+        if all_finite(rhs) {
             Ok(())
         } else {
             Err(LinearFailure::NonFinite)
@@ -568,7 +568,7 @@ impl Supernodal {
             Par::Seq,
             MemStack::new(&mut self.memory),
         );
-        if rhs.iter().all(|x| x.is_finite()) {
+        if all_finite(rhs) {
             Ok(Factorization::Pivoted)
         } else {
             Err(LinearFailure::NonFinite)

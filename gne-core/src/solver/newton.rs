@@ -12,6 +12,7 @@ use super::{
     Attempt, IterationRecord, Method, Restart, RestartPoint, SolveReport, SolveStatus, SolverError,
     SolverSettings, StepKind,
 };
+use crate::float::all_finite;
 use crate::mcp::{JacobianPattern, Mcp, natural_residual, validate_bounds};
 
 /// A semismooth Newton solver for MCPs with one fixed Jacobian pattern.
@@ -156,10 +157,6 @@ enum LineSearch {
     },
     /// No acceptable step; `all_non_finite` if every trial point gave NaN/inf.
     Failed { all_non_finite: bool },
-}
-
-fn all_finite(x: &[f64]) -> bool {
-    x.iter().all(|v| v.is_finite())
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -857,7 +854,10 @@ impl Solver {
                 refresh_jacobian(problem, ncp, w, counts, &mut merit);
                 jacobian_age = 0;
             }
-            jacobian_ok = all_finite(&w.jac);
+            if jacobian_age == 0 {
+                // A reused Jacobian was judged when it was evaluated.
+                jacobian_ok = all_finite(&w.jac);
+            }
             counts.iterations += 1;
             last_step_full_newton =
                 matches!(step_kind, StepKind::Newton | StepKind::ActiveSet) && step == 1.0;
