@@ -83,67 +83,52 @@ impl<const K: usize> Jet1<K> {
     /// `f(self)` from `f0 = f(re)`, `f1 = f'(re)` (`f2` is unused here).
     #[inline]
     fn chain(&self, f0: f64, f1: f64, _f2: f64) -> Self {
-        let mut grad = self.grad;
-        for g in &mut grad {
-            *g *= f1;
+        Self {
+            re: f0,
+            grad: first::chain(&self.grad, f1),
         }
-        Self { re: f0, grad }
     }
 
     /// `f(self, other)` from the value and first partials (second unused).
     #[inline]
-    fn chain2(&self, other: &Self, f0: f64, (fa, fb): (f64, f64), _second: [f64; 3]) -> Self {
-        let mut grad = self.grad;
-        for (g, &o) in grad.iter_mut().zip(&other.grad) {
-            *g = fa * *g + fb * o;
+    fn chain2(&self, other: &Self, f0: f64, partials: (f64, f64), _second: [f64; 3]) -> Self {
+        Self {
+            re: f0,
+            grad: first::chain2(&self.grad, &other.grad, partials),
         }
-        Self { re: f0, grad }
     }
 
     #[inline]
     fn mul_jet(&self, other: &Self) -> Self {
-        let mut grad = self.grad;
-        for (g, &o) in grad.iter_mut().zip(&other.grad) {
-            *g = *g * other.re + o * self.re;
-        }
+        let (a, b) = (self.re, other.re);
         Self {
-            re: self.re * other.re,
-            grad,
+            re: a * b,
+            grad: first::mul(&self.grad, &other.grad, a, b),
         }
     }
 
     #[inline]
     fn div_jet(&self, other: &Self) -> Self {
         let q = self.re / other.re;
-        let inv = 1.0 / other.re;
-        let mut grad = self.grad;
-        for (g, &o) in grad.iter_mut().zip(&other.grad) {
-            *g = (*g - q * o) * inv;
+        Self {
+            re: q,
+            grad: first::div(&self.grad, &other.grad, q, 1.0 / other.re),
         }
-        Self { re: q, grad }
     }
 
     #[inline]
     fn combine(&self, other: &Self, sign: f64) -> Self {
-        let mut grad = self.grad;
-        for (g, &o) in grad.iter_mut().zip(&other.grad) {
-            *g += sign * o;
-        }
         Self {
             re: self.re + sign * other.re,
-            grad,
+            grad: first::combine(&self.grad, &other.grad, sign),
         }
     }
 
     #[inline]
     fn scaled(&self, s: f64) -> Self {
-        let mut grad = self.grad;
-        for g in &mut grad {
-            *g *= s;
-        }
         Self {
             re: self.re * s,
-            grad,
+            grad: first::scaled(&self.grad, s),
         }
     }
 
@@ -244,7 +229,7 @@ impl<const K: usize> Jet2<K> {
     }
 }
 
-/// Gradient rules in the style of the second-order jets: results built with
+/// Gradient rules, shared by every jet: results built with
 /// `from_fn` rather than by copying an operand and overwriting it (a
 /// `Jet2<8>` is 584 bytes, and the copy cost as much as the arithmetic).
 mod first {
