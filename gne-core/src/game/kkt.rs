@@ -69,6 +69,8 @@ struct ElementPlan<K> {
     hess_slots: Vec<usize>,
     /// The local variables with a stationarity row: `(a, holder_z[a])`.
     holders: Vec<(usize, usize)>,
+    /// Their rows alone (`holder_z` when every variable has one).
+    holder_rows: Vec<usize>,
     /// Constraint Jacobian entries in the pattern: `(c k + b, slot of
     /// (multiplier row c, primal column b))`. Compact lists rather than
     /// `m x k` slot tables: most entries of a dynamics element are
@@ -446,10 +448,11 @@ impl<K: Clone> KktAssembly<K> {
                     }
                 }
             }
-            let holders = (d.holder_z.iter().enumerate())
+            let holders: Vec<(usize, usize)> = (d.holder_z.iter().enumerate())
                 .filter(|&(_, &r)| r != NONE)
                 .map(|(a, &r)| (a, r))
                 .collect();
+            let holder_rows = holders.iter().map(|&(_, r)| r).collect();
             plans.push(ElementPlan {
                 element: d.element,
                 key: el.key.clone(),
@@ -461,6 +464,7 @@ impl<K: Clone> KktAssembly<K> {
                 holder_player,
                 holder_z: d.holder_z,
                 holders,
+                holder_rows,
                 hess_slots,
                 row_entries,
                 col_entries,
@@ -886,6 +890,12 @@ fn add_constraint_residual<K>(
             for &(a, r) in &plan.holders {
                 let w = weights[plan.holder_player[a] * num_shared + plan.shared_row + c];
                 f[r] += w * y * row[a];
+            }
+        } else if plan.holder_rows.len() == k {
+            // Every variable has a stationarity row (a dynamics stage):
+            // the row and the holders side by side.
+            for (&g, &r) in row.iter().zip(&plan.holder_rows) {
+                f[r] += y * g;
             }
         } else {
             for &(a, r) in &plan.holders {
