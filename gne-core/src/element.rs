@@ -32,7 +32,7 @@
 
 use num_dual::DualNum;
 
-use crate::float::all_finite;
+use crate::float::{all_finite, all_finite_parts};
 use crate::jet::{Jet1, Jet2, Probe, Probe2};
 
 /// A vector function of `K` variables with `M` outputs, generic over the
@@ -292,10 +292,11 @@ impl ElementOutput {
         } else {
             0
         };
-        if all_finite(&self.values[..m])
-            && all_finite(&self.jacobian[..len_j])
-            && all_finite(&self.hessians[..len_h])
-        {
+        if all_finite_parts(&[
+            &self.values[..m],
+            &self.jacobian[..len_j],
+            &self.hessians[..len_h],
+        ]) {
             return Ok(());
         }
         let output = (0..m)

@@ -25,16 +25,23 @@ pub(crate) fn max_abs(v: &[f64]) -> f64 {
 /// `is_finite` branches per entry and cost 3% of a warm racing solve on the
 /// Jacobian's 2 022 entries).
 pub(crate) fn all_finite(v: &[f64]) -> bool {
+    all_finite_parts(&[v])
+}
+
+/// [`all_finite`] of several slices, in one sum.
+pub(crate) fn all_finite_parts(parts: &[&[f64]]) -> bool {
     let mut lanes = [0.0f64; 4];
-    let chunks = v.chunks_exact(4);
-    let tail = chunks.remainder();
-    for chunk in chunks {
-        for (l, &x) in lanes.iter_mut().zip(chunk) {
+    for v in parts {
+        let chunks = v.chunks_exact(4);
+        let tail = chunks.remainder();
+        for chunk in chunks {
+            for (l, &x) in lanes.iter_mut().zip(chunk) {
+                *l += x * 0.0;
+            }
+        }
+        for (l, &x) in lanes.iter_mut().zip(tail) {
             *l += x * 0.0;
         }
-    }
-    for &x in tail {
-        lanes[0] += x * 0.0;
     }
     lanes.iter().sum::<f64>() == 0.0
 }
@@ -64,5 +71,7 @@ mod tests {
             }
         }
         assert!(all_finite(&[f64::MAX, -f64::MAX, f64::MIN_POSITIVE]));
+        assert!(all_finite_parts(&[&v, &[], &v[..3]]));
+        assert!(!all_finite_parts(&[&v, &[1.0, f64::NAN], &v[..3]]));
     }
 }
