@@ -275,11 +275,29 @@ mod first {
 mod second {
     type Hess<const C: usize> = [[f64; C]; C];
 
+    /// The symmetric matrix with upper triangle `f(i, j)`, `i <= j`. Each
+    /// rule below is symmetric in `(i, j)` in floating point too (its
+    /// inputs are, and it adds the same products), so computing half and
+    /// mirroring gives the same bits for fewer operations.
+    #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // (i, j) index two entries
+    fn symmetric<const C: usize>(f: impl Fn(usize, usize) -> f64) -> Hess<C> {
+        let mut h = [[0.0; C]; C];
+        for i in 0..C {
+            for j in i..C {
+                let v = f(i, j);
+                h[i][j] = v;
+                h[j][i] = v;
+            }
+        }
+        h
+    }
+
     /// `f1 h + f2 g g'`.
     #[inline]
     pub(super) fn chain<const C: usize>(h: &Hess<C>, g: &[f64; C], f1: f64, f2: f64) -> Hess<C> {
         // f2 (g_i g_j), not (f2 g_i) g_j: exactly symmetric.
-        std::array::from_fn(|i| std::array::from_fn(|j| f1 * h[i][j] + f2 * (g[i] * g[j])))
+        symmetric(|i, j| f1 * h[i][j] + f2 * (g[i] * g[j]))
     }
 
     #[inline]
@@ -289,14 +307,12 @@ mod second {
         (fa, fb): (f64, f64),
         [faa, fab, fbb]: [f64; 3],
     ) -> Hess<C> {
-        std::array::from_fn(|i| {
-            std::array::from_fn(|j| {
-                fa * ha[i][j]
-                    + fb * hb[i][j]
-                    + faa * (a[i] * a[j])
-                    + fab * (a[i] * b[j] + b[i] * a[j])
-                    + fbb * (b[i] * b[j])
-            })
+        symmetric(|i, j| {
+            fa * ha[i][j]
+                + fb * hb[i][j]
+                + faa * (a[i] * a[j])
+                + fab * (a[i] * b[j] + b[i] * a[j])
+                + fbb * (b[i] * b[j])
         })
     }
 
@@ -308,9 +324,7 @@ mod second {
         a: f64,
         b: f64,
     ) -> Hess<C> {
-        std::array::from_fn(|i| {
-            std::array::from_fn(|j| ha[i][j] * b + hb[i][j] * a + (ga[i] * gb[j] + gb[i] * ga[j]))
-        })
+        symmetric(|i, j| ha[i][j] * b + hb[i][j] * a + (ga[i] * gb[j] + gb[i] * ga[j]))
     }
 
     /// The Hessian of `q = a / b` from the quotient's gradient `gq`:
@@ -323,11 +337,7 @@ mod second {
         q: f64,
         inv: f64,
     ) -> Hess<C> {
-        std::array::from_fn(|i| {
-            std::array::from_fn(|j| {
-                (ha[i][j] - q * hb[i][j] - (gq[i] * gb[j] + gb[i] * gq[j])) * inv
-            })
-        })
+        symmetric(|i, j| (ha[i][j] - q * hb[i][j] - (gq[i] * gb[j] + gb[i] * gq[j])) * inv)
     }
 
     #[inline]
