@@ -51,19 +51,6 @@ impl BoundKind {
     }
 }
 
-/// `sqrt(a^2 + b^2)`: directly where the squares can neither overflow nor
-/// underflow, `hypot` (which scales, at several times the cost: 4% of a
-/// cold racing solve at N = 80) otherwise. NaN stays NaN either way.
-#[inline]
-fn norm(a: f64, b: f64) -> f64 {
-    let big = a.abs().max(b.abs());
-    if big > 1e-150 && big < 1e150 {
-        (a * a + b * b).sqrt()
-    } else {
-        a.hypot(b)
-    }
-}
-
 /// The (penalized) Fischer-Burmeister function in the positive convention:
 /// `lambda (a + b - sqrt(a^2 + b^2)) + (1 - lambda) max(a, 0) max(b, 0)`.
 #[derive(Debug, Clone, Copy)]
@@ -76,7 +63,7 @@ impl NcpFunction {
     /// `a + b - r = 2ab / (a + b + r)`.
     #[inline]
     pub(crate) fn value(self, a: f64, b: f64) -> f64 {
-        let r = norm(a, b);
+        let r = a.hypot(b);
         let s = a + b;
         let fb = if s > 0.0 {
             2.0 * a * b / (s + r)
@@ -94,7 +81,7 @@ impl NcpFunction {
     /// penalty's nonnegative part); `None` at the kink `a = b = 0`.
     #[inline]
     pub(crate) fn partials(self, a: f64, b: f64) -> Option<(f64, f64)> {
-        let r = norm(a, b);
+        let r = a.hypot(b);
         if r == 0.0 {
             return None;
         }
@@ -112,7 +99,7 @@ impl NcpFunction {
     /// symmetric element `1 - 1/sqrt(2)`.
     #[inline]
     pub(crate) fn directional_partials(self, da: f64, db: f64) -> (f64, f64) {
-        let s = norm(da, db);
+        let s = da.hypot(db);
         let (pa, pb) = if s > 0.0 && s.is_finite() {
             (1.0 - da / s, 1.0 - db / s)
         } else {
@@ -407,21 +394,6 @@ mod tests {
     use super::*;
 
     const FB: NcpFunction = NcpFunction { lambda: 1.0 };
-
-    #[test]
-    fn norm_agrees_with_hypot_at_every_scale() {
-        for scale in [1e-300, 1e-160, 1e-140, 1e-8, 1.0, 3e7, 1e140, 1e160, 1e300] {
-            for (a, b) in [(3.0f64, 4.0f64), (-1.0, 1e-9), (0.7, -0.2), (0.0, 2.5)] {
-                let (a, b) = (a * scale, b * scale);
-                let want = a.hypot(b);
-                assert!((norm(a, b) - want).abs() <= 2.5e-16 * want, "{a} {b}");
-            }
-        }
-        assert_eq!(norm(0.0, 0.0), 0.0);
-        assert!(norm(f64::NAN, 1.0).is_nan() && norm(0.0, f64::NAN).is_nan());
-        assert_eq!(norm(f64::INFINITY, 1.0), f64::INFINITY);
-        assert_eq!(norm(-1.0, f64::NEG_INFINITY), f64::INFINITY);
-    }
 
     #[test]
     fn value_is_zero_exactly_on_complementary_pairs() {
