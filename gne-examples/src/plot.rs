@@ -134,6 +134,36 @@ where
         .map_err(draw_error)
 }
 
+/// Draws the grid of a chart over a log-scale `alpha` axis (the sweeps',
+/// the selection's and the study's figures), in every figure's style.
+fn draw_alpha_mesh<'a, DB, Y>(
+    chart: &mut plotters::chart::ChartContext<
+        'a,
+        DB,
+        plotters::coord::cartesian::Cartesian2d<plotters::coord::combinators::LogCoord<f64>, Y>,
+    >,
+    x_desc: &str,
+    y_desc: &str,
+) -> Result<(), PlotError>
+where
+    DB: plotters::prelude::DrawingBackend + 'a,
+    Y: plotters::coord::ranged1d::Ranged<ValueType = f64>
+        + plotters::coord::ranged1d::ValueFormatter<f64>,
+{
+    chart
+        .configure_mesh()
+        .axis_style(AXIS_COLOUR)
+        .light_line_style(style::GRID_COLOUR)
+        .bold_line_style(style::GRID_COLOUR)
+        .x_labels(12)
+        .x_label_formatter(&style::log_tick_label)
+        .y_label_formatter(&style::linear_tick_label)
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .draw()
+        .map_err(draw_error)
+}
+
 /// A plotters error as a [`PlotError`].
 fn draw_error<E: std::fmt::Display>(error: E) -> PlotError {
     PlotError::Draw(error.to_string())

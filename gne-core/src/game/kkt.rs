@@ -888,8 +888,7 @@ fn add_constraint_residual<K>(
         let row = &rows[c * k..(c + 1) * k];
         if plan.role == Role::Shared {
             for &(a, r) in &plan.holders {
-                let w = weights[plan.holder_player[a] * num_shared + plan.shared_row + c];
-                f[r] += w * y * row[a];
+                f[r] += weight(plan, weights, num_shared, a, c) * y * row[a];
             }
         } else if plan.holder_rows.len() == k {
             // Every variable has a stationarity row (a dynamics stage):

@@ -4,11 +4,10 @@
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::style::{
-    AXIS_COLOUR, GRID_COLOUR, NORMALIZED_COLOUR, linear_range, linear_tick_label, log_range,
-    log_tick_label, series_colour,
+use super::style::{NORMALIZED_COLOUR, linear_range, log_range, series_colour};
+use super::{
+    Figure, PlotError, check_alpha, check_finite, draw_alpha_mesh, draw_error, draw_legend,
 };
-use super::{Figure, PlotError, check_alpha, check_finite, draw_error, draw_legend};
 
 /// The costs of one equilibrium.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -75,18 +74,7 @@ impl Figure for CostFigure {
                     .y_label_area_size(55)
                     .build_cartesian_2d(x_range.clone().log_scale(), y_range)
                     .map_err(draw_error)?;
-                chart
-                    .configure_mesh()
-                    .axis_style(AXIS_COLOUR)
-                    .light_line_style(GRID_COLOUR)
-                    .bold_line_style(GRID_COLOUR)
-                    .x_labels(12)
-                    .x_label_formatter(&log_tick_label)
-                    .y_label_formatter(&linear_tick_label)
-                    .x_desc("alpha")
-                    .y_desc(format!("J_{}", car + 1))
-                    .draw()
-                    .map_err(draw_error)?;
+                draw_alpha_mesh(&mut chart, "alpha", &format!("J_{}", car + 1))?;
                 for &branch in &branches {
                     let colour = series_colour(branch);
                     chart

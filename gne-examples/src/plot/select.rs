@@ -25,11 +25,10 @@
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::style::{
-    AXIS_COLOUR, GRID_COLOUR, linear_range, linear_tick_label, log_range, log_tick_label,
-    series_colour,
+use super::style::{linear_range, log_range, series_colour};
+use super::{
+    Figure, PlotError, check_alpha, check_finite, draw_alpha_mesh, draw_error, draw_legend,
 };
-use super::{Figure, PlotError, check_alpha, check_finite, draw_error, draw_legend};
 use crate::racing::select::SelectReport;
 
 /// The selected equilibrium's cross: dark red, not black (black is the
@@ -160,18 +159,11 @@ impl Figure for SelectFigure {
                 .y_label_area_size(60)
                 .build_cartesian_2d(x_range.log_scale(), y_range)
                 .map_err(draw_error)?;
-            chart
-                .configure_mesh()
-                .axis_style(AXIS_COLOUR)
-                .light_line_style(GRID_COLOUR)
-                .bold_line_style(GRID_COLOUR)
-                .x_labels(12)
-                .x_label_formatter(&log_tick_label)
-                .y_label_formatter(&linear_tick_label)
-                .x_desc("alpha (car 2's weight; car 1's is 1)")
-                .y_desc(format!("J_{} at the equilibrium", self.player + 1))
-                .draw()
-                .map_err(draw_error)?;
+            draw_alpha_mesh(
+                &mut chart,
+                "alpha (car 2's weight; car 1's is 1)",
+                &format!("J_{} at the equilibrium", self.player + 1),
+            )?;
             let mut used: Vec<usize> = self.sweep.iter().map(|p| p.branch).collect();
             used.sort_unstable();
             used.dedup();

@@ -4,10 +4,10 @@
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::style::{
-    AXIS_COLOUR, GRID_COLOUR, linear_tick_label, log_range, log_tick_label, series_colour,
+use super::style::{log_range, series_colour};
+use super::{
+    Figure, PlotError, check_alpha, check_finite, draw_alpha_mesh, draw_error, draw_legend,
 };
-use super::{Figure, PlotError, check_alpha, check_finite, draw_error, draw_legend};
 
 /// One cell of a study grid.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -77,18 +77,7 @@ impl Figure for WinRateFigure {
                 .y_label_area_size(50)
                 .build_cartesian_2d(x_range.log_scale(), 0.0..1.0)
                 .map_err(draw_error)?;
-            chart
-                .configure_mesh()
-                .axis_style(AXIS_COLOUR)
-                .light_line_style(GRID_COLOUR)
-                .bold_line_style(GRID_COLOUR)
-                .x_labels(12)
-                .x_label_formatter(&log_tick_label)
-                .y_label_formatter(&linear_tick_label)
-                .x_desc("ego alpha")
-                .y_desc("ego win rate")
-                .draw()
-                .map_err(draw_error)?;
+            draw_alpha_mesh(&mut chart, "ego alpha", "ego win rate")?;
             let count = self.series.len();
             for (i, series) in self.series.iter().enumerate() {
                 let colour = series_colour(i);
