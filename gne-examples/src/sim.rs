@@ -140,6 +140,10 @@ pub struct RaceConfig {
     pub substeps: usize,
     /// Centre distance below which the cars collided.
     pub d_collide: f64,
+    /// Centre distance below which a race without a collision counts as a
+    /// near miss. Default [`NEAR_MISS_DISTANCE`]. At least `d_collide`.
+    #[serde(default = "default_near_miss_distance")]
+    pub near_miss_distance: f64,
     /// A car with `|e_y| > half_width + off_track_margin` left the track.
     pub off_track_margin: f64,
     /// Index of the ego car (whose win is judged); the other is the opponent.
@@ -157,11 +161,21 @@ impl Default for RaceConfig {
             period: bicycle::GAME_DT,
             substeps: bicycle::PLANT_SUBSTEPS,
             d_collide: 0.3,
+            near_miss_distance: default_near_miss_distance(),
             off_track_margin: 0.05,
             ego: CAR_2,
             input_bounds: InputBounds::default(),
         }
     }
+}
+
+/// The default [`RaceConfig::near_miss_distance`]: 0.4, the racing games'
+/// safety distance (`racing::game::D_SAFE`), which the plans keep and the
+/// closed loop should too.
+pub const NEAR_MISS_DISTANCE: f64 = 0.4;
+
+fn default_near_miss_distance() -> f64 {
+    NEAR_MISS_DISTANCE
 }
 
 impl RaceConfig {
@@ -195,6 +209,12 @@ impl RaceConfig {
             return bad(format!(
                 "d_collide {} must be finite and non-negative",
                 self.d_collide
+            ));
+        }
+        if !(self.near_miss_distance.is_finite() && self.near_miss_distance >= self.d_collide) {
+            return bad(format!(
+                "near_miss_distance {} must be finite and at least d_collide {}",
+                self.near_miss_distance, self.d_collide
             ));
         }
         if !self.off_track_margin.is_finite() {
@@ -315,6 +335,11 @@ impl RaceOutcome {
     /// Whether car `car` left the track.
     pub fn off_track(&self, car: usize) -> bool {
         self.off_track_time[car].is_some()
+    }
+
+    /// Whether the cars came closer than `distance` without colliding.
+    pub fn near_miss(&self, distance: f64) -> bool {
+        !self.collided() && self.min_distance < distance
     }
 }
 

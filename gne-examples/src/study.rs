@@ -31,6 +31,7 @@
 mod config;
 mod draw;
 mod grid;
+mod scenario;
 mod shard;
 mod store;
 mod summary;
@@ -50,6 +51,7 @@ use crate::stats::StatsError;
 pub use config::{EgoPolicy, InitialRanges, Scenario, StudyConfig};
 pub use draw::{draw_initial, draw_opponent_alpha};
 pub use grid::{GridCell, GridConfig, GridTable, run_grid};
+pub use scenario::{RaceScenario, TrackName};
 pub use shard::{Merged, Shard, StoredStudy, merge, read_study, summarize_dir};
 pub use store::{MANIFEST_FILE, RACES_FILE, RaceLine, read_races};
 pub use summary::{

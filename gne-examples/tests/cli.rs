@@ -72,6 +72,8 @@ fn bad_input_fails_cleanly_with_a_message() {
         &["three-cars", "--alpha=-1"][..],
         &["harker", "--start", "1,x"][..],
         &["sweep", "--alpha-min", "5", "--alpha-max", "1"][..],
+        &["study", "--scenario", "no-such-scenario", "--races", "1"][..],
+        &["study", "--races", "1", "--race-seconds", "0.25"][..],
     ] {
         let out = gne(args);
         assert!(!out.status.success(), "{args:?} should fail");
@@ -79,4 +81,38 @@ fn bad_input_fails_cleanly_with_a_message() {
         assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
         assert!(!stderr.trim().is_empty(), "{args:?}: no message");
     }
+}
+
+#[test]
+fn scenarios_json_lists_the_scenario_files_and_study_runs_one_by_path() {
+    let all = json(&["scenarios", "--json"]);
+    let names: Vec<&str> = all
+        .as_array()
+        .expect("a list")
+        .iter()
+        .map(|s| s["name"].as_str().expect("a name"))
+        .collect();
+    assert_eq!(names, ["paper", "close", "long"]);
+    // `close` written to a file and shortened: the study runs it by path.
+    let mut close = all[1].clone();
+    close["race_seconds"] = serde_json::json!(0.3);
+    let path = std::env::temp_dir().join(format!("gne-cli-scenario-{}.json", std::process::id()));
+    std::fs::write(&path, close.to_string()).unwrap();
+    let study = json(&[
+        "study",
+        "--scenario",
+        path.to_str().unwrap(),
+        "--races",
+        "2",
+        "--jobs",
+        "1",
+        "--json",
+    ]);
+    std::fs::remove_file(&path).unwrap();
+    assert_eq!(study["races"], 2);
+    let a = &study["scenarios"][0];
+    assert_eq!(a["races"], 2);
+    // 3 periods, 2 cars, 2 races.
+    assert_eq!(a["solves"], 12);
+    assert!(a["near_misses"].is_u64() && a["min_distance_median"].is_f64());
 }

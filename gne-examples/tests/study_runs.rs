@@ -354,8 +354,12 @@ fn the_grid_pairs_every_cell_on_the_same_draws() {
         md.lines()
             .filter(|l| l.starts_with("| 2 s |") || l.starts_with("| 3 s |"))
             .count(),
-        4
+        6,
+        "win rates, p-values, and collisions / near misses / failures"
     );
+    // Lanes at least 0.45 apart (beyond the 0.4 near-miss distance): no
+    // collisions, no near misses, and lane keepers do not fail.
+    assert_eq!(md.matches(" 0 / 0 / 0 |").count(), 6, "{md}");
     assert!(md.contains("alpha = 0.05"));
     let figure = gne_examples::plot::win_rate_figure(&table);
     assert_eq!(figure.series.len(), 2);

@@ -14,6 +14,8 @@ mod support;
 use support::*;
 
 use std::path::Path;
+
+use gne_examples::sim::{CAR_1, CAR_2, JointState};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use gne_examples::study::{
@@ -271,4 +273,45 @@ fn a_shuffled_duplicated_and_cut_short_races_file_resumes_to_the_same_summary() 
         without_wall_time(fresh.summary)
     );
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The smallest centre distance of a race by the closed-form motion (on the
+/// straight, `X = s` and `Y = e_y`; lanes are held), sampled finely.
+fn min_distance_by_hand(initial: &JointState, ego_a: f64, t: f64) -> f64 {
+    let (ego, opp) = (&initial[CAR_2], &initial[CAR_1]);
+    let dy = ego[3] - opp[3];
+    (0..=20_000)
+        .map(|k| {
+            let tk = t * k as f64 / 20_000.0;
+            let ds = (ego[2] + ego[0] * tk + 0.5 * ego_a * tk * tk) - (opp[2] + opp[0] * tk);
+            ds.hypot(dy)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn near_misses_and_the_median_distance_match_the_closed_form_motion() {
+    // Lanes 0.45-0.5 apart: a car that draws level passes within half a
+    // metre, one that does not stays more than 0.6 m away.
+    let races = 40;
+    let mut config = straight_config(races, 5);
+    config.race.duration = 2.0;
+    config.race.near_miss_distance = 0.6;
+    let calls = AtomicUsize::new(0);
+    let results = run_study(&config, &lane_keepers(&calls), &RunOptions::default()).unwrap();
+    let mut seen_both = [false; 2];
+    for (sc, summary) in config.scenarios.iter().zip(&results.summary.scenarios) {
+        let mut distances: Vec<f64> = (0..races)
+            .map(|i| min_distance_by_hand(&draw_initial(&config, i), ego_accel(sc.ego_alpha), 2.0))
+            .collect();
+        let near = distances.iter().filter(|&&d| d < 0.6).count();
+        assert_eq!(summary.near_misses, near, "{}", sc.name);
+        assert_eq!(summary.collisions, 0);
+        seen_both[usize::from(near > 0 && near < races)] = true;
+        distances.sort_by(f64::total_cmp);
+        let median = 0.5 * (distances[races / 2 - 1] + distances[races / 2]);
+        let got = summary.min_distance_median.unwrap();
+        assert!((got - median).abs() < 2e-3, "{}: {got} vs {median}", sc.name);
+    }
+    assert!(seen_both[1], "some races are near misses and some are not");
 }

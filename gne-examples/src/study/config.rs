@@ -11,6 +11,7 @@ use crate::track::Track;
 /// "relative" ranges are added to the other car's drawn value). Both cars
 /// start aligned with the centerline (`e_psi = 0`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct InitialRanges {
     /// Opponent arc length.
     pub opponent_s: [f64; 2],

@@ -80,6 +80,12 @@ pub struct GridCell {
     pub collisions: usize,
     /// Races the ego left the track.
     pub off_track: usize,
+    /// Races without a collision closer than the near-miss distance.
+    #[serde(default)]
+    pub near_misses: usize,
+    /// Median of each race's smallest centre distance.
+    #[serde(default)]
+    pub min_distance_median: Option<f64>,
     /// Failed solves per car.
     pub solver_failures: PerCar<usize>,
     /// Relaxed fallbacks per car.
@@ -113,65 +119,70 @@ impl GridTable {
             .find(|c| c.race_length == length && c.ego_alpha == alpha)
     }
 
-    /// Two markdown tables: win rate with its 95% interval, and the paired
-    /// p-value against the reference `alpha`.
+    /// Three markdown tables: win rate with its 95% interval, the paired
+    /// p-value against the reference `alpha`, and collisions, near misses
+    /// and failed solves.
     pub fn markdown(&self) -> String {
         let mut out = String::new();
-        let header = |out: &mut String, first: &str| {
-            let _ = write!(out, "| {first} |");
-            for a in &self.ego_alphas {
-                let _ = write!(out, " alpha = {a} |");
-            }
-            out.push_str("\n|---|");
-            out.push_str(&"---|".repeat(self.ego_alphas.len()));
-            out.push('\n');
-        };
-        let _ = writeln!(
-            out,
-            "Ego win rate [95% Wilson interval], {} races per cell\n",
-            self.races
+        self.table(
+            &mut out,
+            &format!(
+                "Ego win rate [95% Wilson interval], {} races per cell",
+                self.races
+            ),
+            |c| {
+                Some(format!(
+                    "{:.1}% [{:.1}, {:.1}]",
+                    100.0 * c.win_rate,
+                    100.0 * c.ci95[0],
+                    100.0 * c.ci95[1]
+                ))
+            },
         );
-        header(&mut out, "race length");
-        for &length in &self.race_lengths {
-            let _ = write!(out, "| {length} s |");
-            for &alpha in &self.ego_alphas {
-                match self.cell(length, alpha) {
-                    Some(c) => {
-                        let _ = write!(
-                            out,
-                            " {:.1}% [{:.1}, {:.1}] |",
-                            100.0 * c.win_rate,
-                            100.0 * c.ci95[0],
-                            100.0 * c.ci95[1]
-                        );
-                    }
-                    None => out.push_str(" - |"),
-                }
-            }
-            out.push('\n');
-        }
-        let _ = writeln!(
-            out,
-            "\nExact McNemar p-value against ego alpha = {}\n",
-            self.reference_alpha
+        self.table(
+            &mut out,
+            &format!(
+                "Exact McNemar p-value against ego alpha = {}",
+                self.reference_alpha
+            ),
+            |c| c.p_value_vs_reference.map(|p| format!("{p:.3}")),
         );
-        header(&mut out, "race length");
-        for &length in &self.race_lengths {
-            let _ = write!(out, "| {length} s |");
-            for &alpha in &self.ego_alphas {
-                match self
-                    .cell(length, alpha)
-                    .and_then(|c| c.p_value_vs_reference)
-                {
-                    Some(p) => {
-                        let _ = write!(out, " {p:.3} |");
-                    }
-                    None => out.push_str(" - |"),
-                }
-            }
-            out.push('\n');
-        }
+        self.table(
+            &mut out,
+            "Collisions / near misses (closer than the games' safety distance, no collision) / failed solves (both cars)",
+            |c| {
+                Some(format!(
+                    "{} / {} / {}",
+                    c.collisions,
+                    c.near_misses,
+                    c.solver_failures.ego + c.solver_failures.opponent
+                ))
+            },
+        );
         out
+    }
+
+    /// One table: a row per race length, a column per ego `alpha`.
+    fn table(&self, out: &mut String, title: &str, text: impl Fn(&GridCell) -> Option<String>) {
+        if !out.is_empty() {
+            out.push('\n');
+        }
+        let _ = writeln!(out, "{title}\n");
+        out.push_str("| race length |");
+        for a in &self.ego_alphas {
+            let _ = write!(out, " alpha = {a} |");
+        }
+        out.push_str("\n|---|");
+        out.push_str(&"---|".repeat(self.ego_alphas.len()));
+        out.push('\n');
+        for &length in &self.race_lengths {
+            let _ = write!(out, "| {length} s |");
+            for &alpha in &self.ego_alphas {
+                let cell = self.cell(length, alpha).and_then(&text);
+                let _ = write!(out, " {} |", cell.as_deref().unwrap_or("-"));
+            }
+            out.push('\n');
+        }
     }
 }
 
@@ -217,6 +228,8 @@ pub fn run_grid(
                 ahead_at_end: s.ahead_at_end,
                 collisions: s.collisions,
                 off_track: s.off_track,
+                near_misses: s.near_misses,
+                min_distance_median: s.min_distance_median,
                 solver_failures: s.solver_failures,
                 fallbacks: s.fallbacks,
                 p_value_vs_reference,

@@ -48,6 +48,13 @@ pub struct ScenarioSummary {
     pub solves: usize,
     /// Smallest centre distance over all races (`None` without races).
     pub min_distance: Option<f64>,
+    /// Races without a collision whose cars came closer than
+    /// [`RaceConfig::near_miss_distance`](crate::sim::RaceConfig::near_miss_distance).
+    #[serde(default)]
+    pub near_misses: usize,
+    /// Median over the races of each race's smallest centre distance.
+    #[serde(default)]
+    pub min_distance_median: Option<f64>,
     /// Median solve time in ms (both cars).
     pub solve_ms_median: Option<f64>,
     /// 95th percentile of the solve time in ms (both cars).
@@ -188,7 +195,7 @@ pub fn scenario_summary(
     let sum = |f: &dyn Fn(&RaceLine) -> usize| mine.iter().map(|l| f(l)).sum::<usize>();
     let races = mine.len();
     let wins = count(&|l| l.outcome.ego_wins);
-    let (median, p95) = solve_ms(
+    let (solve_median, solve_p95) = solve_ms(
         mine.iter()
             .flat_map(|l| l.outcome.solve_times_s.iter().flatten().copied()),
     )?;
@@ -217,8 +224,22 @@ pub fn scenario_summary(
         },
         solves: sum(&|l| 2 * l.outcome.solve_times_s.len()),
         min_distance: mine.iter().map(|l| l.outcome.min_distance).reduce(f64::min),
-        solve_ms_median: median,
-        solve_ms_p95: p95,
+        near_misses: count(&|l| l.outcome.near_miss(config.race.near_miss_distance)),
+        min_distance_median: {
+            // A race of no periods has no distance (infinite).
+            let distances: Vec<f64> = mine
+                .iter()
+                .map(|l| l.outcome.min_distance)
+                .filter(|d| d.is_finite())
+                .collect();
+            if distances.is_empty() {
+                None
+            } else {
+                Some(median(&distances).map_err(StudyError::Stats)?)
+            }
+        },
+        solve_ms_median: solve_median,
+        solve_ms_p95: solve_p95,
         estimation: estimation(&mine, ego)?,
     })
 }

@@ -36,8 +36,10 @@ enum Command {
     Race(race::RaceArgs),
     /// The closed-loop Monte Carlo study (paper table I): scenario A vs B.
     Study(study::StudyArgs),
-    /// The study over race lengths 2, 4, 6 s and ego alpha 0.05, 0.2, 1, 5.
+    /// The study over race lengths (2, 4, 6 s) and ego alphas (0.05, 0.2, 1, 5).
     StudyGrid(study::GridArgs),
+    /// The built-in race scenarios of `gne study --scenario`.
+    Scenarios(study::ScenariosArgs),
     /// Shards of one study (`gne study --shard I/N --out DIR`) into one.
     Merge(study::MergeArgs),
     /// A study's summary from its directory alone.
@@ -56,6 +58,7 @@ fn main() -> ExitCode {
         Command::Race(args) => race::race(&args),
         Command::Study(args) => study::study(&args),
         Command::StudyGrid(args) => study::grid(&args),
+        Command::Scenarios(args) => study::scenarios(&args),
         Command::Merge(args) => study::merge_shards(&args),
         Command::Summarize(args) => study::summarize(&args),
         Command::Reproduce(args) => reproduce::reproduce(&args),

@@ -205,7 +205,7 @@ fn section_race(report: &mut String, dir: &Path, seed: u64) -> Result<(), CliErr
 }
 
 fn section_study(report: &mut String, dir: &Path, args: &ReproduceArgs) -> Result<(), CliError> {
-    let config = study_config(args.races, args.seed, 0.05, 2.0);
+    let config = study_config("paper", args.races, args.seed, 0.05, None)?;
     let study_dir = dir.join("study");
     std::fs::create_dir_all(&study_dir)?;
     let options = RunOptions {

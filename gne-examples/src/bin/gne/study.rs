@@ -8,8 +8,8 @@ use clap::Args;
 use gne_examples::plot::{Figure, monte_carlo_figure, win_rate_figure};
 use gne_examples::racing::GameControllers;
 use gne_examples::study::{
-    EgoPolicy, GridConfig, RunOptions, Scenario, Shard, StudyConfig, StudySummary, merge, run_grid,
-    run_study, summarize_dir,
+    EgoPolicy, GridConfig, RaceScenario, RunOptions, Scenario, Shard, StudyConfig, StudySummary,
+    merge, run_grid, run_study, summarize_dir,
 };
 
 use crate::output::{CliError, emit};
@@ -32,6 +32,11 @@ pub struct RunArgs {
     /// Horizon N of both cars' games.
     #[arg(long, default_value_t = 10)]
     horizon: usize,
+    /// What is drawn, on which track, for how long: a built-in scenario
+    /// (`paper`, `close`, `long`; `gne scenarios` describes them) or the
+    /// path of a scenario file of the same form.
+    #[arg(long, default_value = "paper")]
+    scenario: String,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -45,9 +50,9 @@ pub struct StudyArgs {
     /// The ego's alpha in scenario B (scenario A plays 1).
     #[arg(long, default_value_t = 0.05)]
     ego_alpha: f64,
-    /// Race length (s).
-    #[arg(long, default_value_t = 2.0)]
-    race_seconds: f64,
+    /// Race length (s); default: the scenario's.
+    #[arg(long)]
+    race_seconds: Option<f64>,
     /// `adaptive`: add a scenario whose ego estimates the opponent's alpha
     /// from its moves and plays the estimate (starting from 1), and draw the
     /// opponent's alpha per race from `--opponent-alpha-range`.
@@ -127,6 +132,46 @@ fn parse_range(text: &str) -> Result<[f64; 2], String> {
 pub struct GridArgs {
     #[command(flatten)]
     run: RunArgs,
+    /// Race lengths (s), comma-separated.
+    #[arg(long, value_delimiter = ',', default_values_t = [2.0, 4.0, 6.0])]
+    race_lengths: Vec<f64>,
+    /// Ego alphas, comma-separated (one column each).
+    #[arg(long, value_delimiter = ',', default_values_t = [0.05, 0.2, 1.0, 5.0])]
+    alphas: Vec<f64>,
+    /// The alpha every column is compared with, race by race (McNemar).
+    #[arg(long, default_value_t = 1.0)]
+    reference_alpha: f64,
+}
+
+/// Arguments of `gne scenarios`.
+#[derive(Args)]
+pub struct ScenariosArgs {
+    /// Print JSON (the scenario files themselves).
+    #[arg(long)]
+    json: bool,
+}
+
+/// `gne scenarios`: the built-in race scenarios and why a pass is possible in each.
+pub fn scenarios(args: &ScenariosArgs) -> Result<(), CliError> {
+    let all = RaceScenario::builtins()?;
+    emit(args.json, &all, || {
+        let mut out = String::new();
+        for s in &all {
+            let r = &s.ranges;
+            out += &format!(
+                "{}: {} s races on the {}; ego {}..{} m behind, {}..{} m/s faster\n  {}\n",
+                s.name,
+                s.race_seconds,
+                s.track.track().name(),
+                -r.ego_s_relative[1],
+                -r.ego_s_relative[0],
+                r.ego_v_relative[0],
+                r.ego_v_relative[1],
+                s.description
+            );
+        }
+        out
+    })
 }
 
 fn options(jobs: Option<usize>, out: &Option<PathBuf>) -> Result<RunOptions, CliError> {
@@ -141,22 +186,33 @@ fn options(jobs: Option<usize>, out: &Option<PathBuf>) -> Result<RunOptions, Cli
     })
 }
 
-/// The paper's study with `args`' overrides.
-pub fn study_config(races: usize, seed: u64, ego_alpha: f64, race_seconds: f64) -> StudyConfig {
-    let mut config = StudyConfig::paper(races, seed);
-    config.race.duration = race_seconds;
+/// The study of race scenario `scenario` (a name or a file) with arms A
+/// (ego alpha 1) and B (`ego_alpha`), and the race length `race_seconds`
+/// if given.
+pub fn study_config(
+    scenario: &str,
+    races: usize,
+    seed: u64,
+    ego_alpha: f64,
+    race_seconds: Option<f64>,
+) -> Result<StudyConfig, CliError> {
+    let mut config = RaceScenario::load(scenario)?.study_config(races, seed)?;
+    if let Some(t) = race_seconds {
+        config.race.duration = t;
+    }
     config.scenarios[1].ego_alpha = ego_alpha;
-    config
+    config.validate()?;
+    Ok(config)
 }
 
 /// A table of the summary for people.
 pub fn summary_text(s: &StudySummary) -> String {
     let mut out = format!("{} paired races\n", s.races);
-    out += "| scenario | ego alpha | wins | win rate | 95% CI | ahead at end | collisions | failed solves | fallbacks |\n";
-    out += "|---|---|---|---|---|---|---|---|---|\n";
+    out += "| scenario | ego alpha | wins | win rate | 95% CI | ahead at end | collisions | near misses | failed solves | fallbacks |\n";
+    out += "|---|---|---|---|---|---|---|---|---|---|\n";
     for sc in &s.scenarios {
         out += &format!(
-            "| {} | {} | {} | {:.3} | [{:.3}, {:.3}] | {} | {} | {} | {} |\n",
+            "| {} | {} | {} | {:.3} | [{:.3}, {:.3}] | {} | {} | {} | {} | {} |\n",
             sc.name,
             sc.ego_alpha,
             sc.wins,
@@ -165,6 +221,7 @@ pub fn summary_text(s: &StudySummary) -> String {
             sc.ci95[1],
             sc.ahead_at_end,
             sc.collisions,
+            sc.near_misses,
             sc.solver_failures.opponent + sc.solver_failures.ego,
             sc.fallbacks.opponent + sc.fallbacks.ego,
         );
@@ -204,7 +261,13 @@ pub fn summary_text(s: &StudySummary) -> String {
 
 pub fn study(args: &StudyArgs) -> Result<(), CliError> {
     let run = &args.run;
-    let mut config = study_config(run.races, run.seed, args.ego_alpha, args.race_seconds);
+    let mut config = study_config(
+        &run.scenario,
+        run.races,
+        run.seed,
+        args.ego_alpha,
+        args.race_seconds,
+    )?;
     if args.ego_policy == PolicyArg::Adaptive {
         config.scenarios.push(Scenario {
             name: "adaptive".into(),
@@ -234,7 +297,12 @@ pub fn study(args: &StudyArgs) -> Result<(), CliError> {
 
 pub fn grid(args: &GridArgs) -> Result<(), CliError> {
     let run = &args.run;
-    let grid = GridConfig::paper(run.races, run.seed);
+    let grid = GridConfig {
+        base: RaceScenario::load(&run.scenario)?.study_config(run.races, run.seed)?,
+        race_lengths: args.race_lengths.clone(),
+        ego_alphas: args.alphas.clone(),
+        reference_alpha: args.reference_alpha,
+    };
     let factory = GameControllers {
         horizon: run.horizon,
         ..Default::default()
