@@ -12,7 +12,8 @@
 //! - [`WinRateFigure`]: win rate against `alpha` with interval bars, one
 //!   series per race length;
 //! - [`CostFigure`]: both cars' costs against `alpha`, coloured by branch,
-//!   the normalized solution marked;
+//!   the normalized solution marked, rejected KKT points marked by the kind
+//!   of rejection ([`Verdict`]);
 //! - [`ProfileFigure`]: speed and steering over the horizon for several
 //!   `alpha`;
 //! - [`PathsFigure`]: any game's players as paths in the plane, one colour
@@ -61,7 +62,7 @@ use std::path::Path;
 
 use thiserror::Error;
 
-pub use costs::{CostFigure, CostPoint};
+pub use costs::{CostFigure, CostPoint, Verdict};
 pub use paths::{PathsFigure, PlayerPath};
 pub use profiles::{HorizonProfile, ProfileFigure};
 pub use results::{

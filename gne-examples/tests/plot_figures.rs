@@ -7,7 +7,7 @@ use std::collections::HashMap;
 use gne_examples::plot::{
     AlphaColours, CENTERLINE_COLOUR, CostFigure, CostPoint, EDGE_COLOUR, Figure, HorizonProfile,
     LOSS_COLOUR, MonteCarloFigure, MonteCarloPanel, NORMALIZED_COLOUR, PlotError, ProfileFigure,
-    StartPoint, TrackOutline, TrajectoryFigure, TrajectoryLine, WIN_COLOUR, WinRateFigure,
+    StartPoint, TrackOutline, TrajectoryFigure, TrajectoryLine, Verdict, WIN_COLOUR, WinRateFigure,
     WinRatePoint, WinRateSeries, series_colour,
 };
 use plotters::style::RGBColor;
@@ -252,6 +252,7 @@ fn cost_figure_colours_points_by_branch_and_marks_the_normalized_solution() {
         alpha,
         costs: [alpha.ln(), -alpha.ln()],
         branch,
+        verdict: Verdict::Certified,
     };
     let figure = CostFigure {
         title: "curve".into(),
@@ -283,6 +284,50 @@ fn cost_figure_colours_points_by_branch_and_marks_the_normalized_solution() {
         2
     );
     assert!(texts.contains(&"curve: cost of car 2".to_string()));
+}
+
+#[test]
+fn cost_figure_marks_rejected_points_by_the_kind_of_rejection() {
+    let p = |alpha: f64, branch: usize, verdict: Verdict| CostPoint {
+        alpha,
+        costs: [alpha, 1.0 / alpha],
+        branch,
+        verdict,
+    };
+    let figure = CostFigure {
+        title: "straight".into(),
+        points: vec![
+            p(0.5, 0, Verdict::Certified),
+            p(4.0, 0, Verdict::LocalOnly),
+            p(8.0, 0, Verdict::LocalOnly),
+            p(6.0, 1, Verdict::NotLocal),
+        ],
+        normalized: None,
+    };
+    let svg = figure.render_svg().unwrap();
+    let elements = parse(&svg);
+    // Per panel: the certified point and the branch's legend sample filled;
+    // two hollow circles; one cross (two strokes) in branch 1's colour.
+    assert_eq!(count(&elements, "circle", "fill", series_colour(0)), 2 * 2);
+    assert_eq!(
+        count(&elements, "circle", "stroke", series_colour(0)),
+        2 * 2
+    );
+    assert_eq!(count(&elements, "line", "stroke", series_colour(1)), 2 * 2);
+    let texts = texts(&svg);
+    for label in [
+        "rejected: local only (another start improves)",
+        "rejected: not a local equilibrium",
+    ] {
+        assert_eq!(texts.iter().filter(|t| *t == label).count(), 2, "{label}");
+    }
+    // Without rejected points there are no rejection legends.
+    let certified = CostFigure {
+        points: vec![p(0.5, 0, Verdict::Certified)],
+        ..figure
+    };
+    let svg = certified.render_svg().unwrap();
+    assert!(!svg.contains("rejected:"));
 }
 
 #[test]

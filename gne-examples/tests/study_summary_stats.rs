@@ -311,7 +311,11 @@ fn near_misses_and_the_median_distance_match_the_closed_form_motion() {
         distances.sort_by(f64::total_cmp);
         let median = 0.5 * (distances[races / 2 - 1] + distances[races / 2]);
         let got = summary.min_distance_median.unwrap();
-        assert!((got - median).abs() < 2e-3, "{}: {got} vs {median}", sc.name);
+        assert!(
+            (got - median).abs() < 2e-3,
+            "{}: {got} vs {median}",
+            sc.name
+        );
     }
     assert!(seen_both[1], "some races are near misses and some are not");
 }

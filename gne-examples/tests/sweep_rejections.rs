@@ -3,6 +3,7 @@
 //! equilibria), checked by certifying them again from the candidate alone.
 
 use gne_core::game::{BestResponseStart, CertificateSettings, GameSolver, SharedWeights, Start};
+use gne_examples::plot::{Verdict, sweep_cost_figure};
 use gne_examples::racing::RacingGame;
 use gne_examples::racing::plan::lane_rollout;
 use gne_examples::racing::sweep::{
@@ -28,6 +29,24 @@ fn the_straights_right_branch_at_large_alpha_is_a_local_equilibrium_only() {
     for p in &right {
         assert!(!p.certified);
         assert_eq!(p.rejection, Some(Rejection::LocalOnly), "alpha {}", p.alpha);
+    }
+    // The cost figure draws them (once per alpha: several starts land on
+    // the branch) as rejected local equilibria, at one of their costs.
+    let figure = sweep_cost_figure(&report);
+    let branch = report.branches().iter().position(|b| b == "car2_right");
+    for p in &right {
+        let drawn: Vec<_> = figure
+            .points
+            .iter()
+            .filter(|q| q.alpha == p.alpha && Some(q.branch) == branch)
+            .collect();
+        assert_eq!(drawn.len(), 1, "alpha {}", p.alpha);
+        assert_eq!(drawn[0].verdict, Verdict::LocalOnly);
+        assert!(
+            right
+                .iter()
+                .any(|r| r.alpha == p.alpha && r.cost == drawn[0].costs)
+        );
     }
     // Independently: from the candidate alone (no random, cold or extra
     // starts) no car improves, so the rejection needs another start.

@@ -1,5 +1,7 @@
 //! Both cars' costs against `alpha` (log axis), coloured by solution branch,
-//! with the normalized solution marked.
+//! with the normalized solution marked and KKT points that the certificate
+//! rejected drawn apart (hollow: a local equilibrium another manoeuvre
+//! beats; a cross: not even a local one).
 
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -18,11 +20,29 @@ pub struct CostPoint {
     pub costs: [f64; 2],
     /// Which family of solutions it belongs to (picks the colour).
     pub branch: usize,
+    /// What the certificate said of it.
+    #[serde(default)]
+    pub verdict: Verdict,
+}
+
+/// What the certificate said of a KKT point.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// A certified equilibrium (filled circle).
+    #[default]
+    Certified,
+    /// Rejected, with improvements found only from other starts: a local
+    /// equilibrium beaten by another manoeuvre (hollow circle).
+    LocalOnly,
+    /// Rejected, a car improves by descending from the point itself: not a
+    /// local equilibrium (cross).
+    NotLocal,
 }
 
 /// Two panels, car 1's and car 2's cost against `alpha`; a point per
-/// equilibrium coloured by branch, and the normalized solution (`alpha = 1`)
-/// as a black cross.
+/// KKT point coloured by branch and marked by its [`Verdict`], and the
+/// normalized solution (`alpha = 1`) as a black cross.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct CostFigure {
     /// Caption prefix of both panels.
@@ -77,16 +97,47 @@ impl Figure for CostFigure {
                 draw_alpha_mesh(&mut chart, "alpha", &format!("J_{}", car + 1))?;
                 for &branch in &branches {
                     let colour = series_colour(branch);
+                    let of = |verdict: Verdict| {
+                        self.points
+                            .iter()
+                            .filter(move |p| p.branch == branch && p.verdict == verdict)
+                            .map(move |p| (p.alpha, p.costs[car]))
+                    };
                     chart
                         .draw_series(
-                            self.points
-                                .iter()
-                                .filter(|p| p.branch == branch)
-                                .map(|p| Circle::new((p.alpha, p.costs[car]), 4, colour.filled())),
+                            of(Verdict::Certified).map(|xy| Circle::new(xy, 4, colour.filled())),
                         )
                         .map_err(draw_error)?
                         .label(format!("branch {branch}"))
                         .legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
+                    chart
+                        .draw_series(
+                            of(Verdict::LocalOnly)
+                                .map(|xy| Circle::new(xy, 4, colour.stroke_width(2))),
+                        )
+                        .map_err(draw_error)?;
+                    chart
+                        .draw_series(
+                            of(Verdict::NotLocal)
+                                .map(|xy| Cross::new(xy, 4, colour.stroke_width(2))),
+                        )
+                        .map_err(draw_error)?;
+                }
+                // Legend samples of the rejection markers, in grey, if any.
+                let grey = RGBColor(110, 110, 110);
+                if self.points.iter().any(|p| p.verdict == Verdict::LocalOnly) {
+                    chart
+                        .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+                        .map_err(draw_error)?
+                        .label("rejected: local only (another start improves)")
+                        .legend(move |(x, y)| Circle::new((x + 10, y), 4, grey.stroke_width(2)));
+                }
+                if self.points.iter().any(|p| p.verdict == Verdict::NotLocal) {
+                    chart
+                        .draw_series(std::iter::empty::<Cross<(f64, f64), i32>>())
+                        .map_err(draw_error)?
+                        .label("rejected: not a local equilibrium")
+                        .legend(move |(x, y)| Cross::new((x + 10, y), 4, grey.stroke_width(2)));
                 }
                 if let Some(n) = self.normalized {
                     chart

@@ -7,12 +7,12 @@ use std::path::{Path, PathBuf};
 
 use super::{
     CostFigure, CostPoint, Figure, HorizonProfile, MonteCarloFigure, MonteCarloPanel, PlotError,
-    ProfileFigure, StartPoint, TrackOutline, TrajectoryFigure, TrajectoryLine, WinRateFigure,
-    WinRatePoint, WinRateSeries,
+    ProfileFigure, StartPoint, TrackOutline, TrajectoryFigure, TrajectoryLine, Verdict,
+    WinRateFigure, WinRatePoint, WinRateSeries,
 };
 use crate::bicycle::index;
 use crate::racing::game::DT;
-use crate::racing::sweep::{SweepPointReport, SweepReport};
+use crate::racing::sweep::{Rejection, SweepPointReport, SweepReport};
 use crate::sim::{CAR_1, CAR_2, RaceRecord};
 use crate::study::{GridTable, StudyConfig, StudyResults};
 use crate::track::Track;
@@ -152,21 +152,36 @@ pub fn sweep_trajectory_figure(report: &SweepReport) -> TrajectoryFigure {
     }
 }
 
-/// A sweep's costs of both cars against `alpha`, by branch, the normalized
-/// solution marked.
+/// A sweep's costs of both cars against `alpha`, by branch: its certified
+/// equilibria, the KKT points the certificate rejected (marked by the kind
+/// of rejection), and the normalized solution.
 pub fn sweep_cost_figure(report: &SweepReport) -> CostFigure {
     let branches = report.branches();
     let eq = report.equilibria();
+    let point = |p: &SweepPointReport, verdict: Verdict| CostPoint {
+        alpha: p.alpha,
+        costs: p.cost,
+        branch: branches.iter().position(|b| *b == p.branch).unwrap_or(0),
+        verdict,
+    };
+    let mut points: Vec<CostPoint> = eq.iter().map(|p| point(p, Verdict::Certified)).collect();
+    for p in report.points.iter().filter(|p| !p.certified) {
+        let verdict = match p.rejection {
+            Some(Rejection::LocalOnly) => Verdict::LocalOnly,
+            Some(Rejection::NotLocal) => Verdict::NotLocal,
+            None => continue,
+        };
+        let candidate = point(p, verdict);
+        let known = points
+            .iter()
+            .any(|q| q.alpha == candidate.alpha && q.branch == candidate.branch);
+        if !known && p.cost.iter().all(|c| c.is_finite()) {
+            points.push(candidate);
+        }
+    }
     CostFigure {
         title: format!("{:?} track", report.config.track),
-        points: eq
-            .iter()
-            .map(|p| CostPoint {
-                alpha: p.alpha,
-                costs: p.cost,
-                branch: branches.iter().position(|b| *b == p.branch).unwrap_or(0),
-            })
-            .collect(),
+        points,
         normalized: eq
             .iter()
             .find(|p| (p.alpha - 1.0).abs() < 1e-12)

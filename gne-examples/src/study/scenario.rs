@@ -191,7 +191,10 @@ mod tests {
 
     #[test]
     fn the_paper_scenario_is_the_paper_study() {
-        let from_file = RaceScenario::load("paper").unwrap().study_config(7, 3).unwrap();
+        let from_file = RaceScenario::load("paper")
+            .unwrap()
+            .study_config(7, 3)
+            .unwrap();
         let paper = StudyConfig::paper(7, 3);
         // Bit for bit, so that the draws are the same races.
         assert_eq!(from_file.ranges, paper.ranges);
@@ -215,7 +218,10 @@ mod tests {
         assert_eq!(all.len(), names.len());
         for (s, name) in all.iter().zip(names) {
             assert_eq!(s.name, name);
-            assert!(s.description.len() > 80, "{name}: say why a pass is possible");
+            assert!(
+                s.description.len() > 80,
+                "{name}: say why a pass is possible"
+            );
         }
     }
 
@@ -239,7 +245,9 @@ mod tests {
         let typo = text.replace("\"v_max\"", "\"vmax\"");
         assert!(RaceScenario::from_json(&typo, "typo").is_err());
         let odd = text.replace("\"race_seconds\": 2.0", "\"race_seconds\": 2.05");
-        let err = RaceScenario::from_json(&odd, "odd").unwrap_err().to_string();
+        let err = RaceScenario::from_json(&odd, "odd")
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("odd"), "{err}");
         let mut off = RaceScenario::load("paper").unwrap();
         off.track = TrackName::Straight;
