@@ -538,8 +538,13 @@ impl Solver {
         // Once a trial is rejected its active-set guess is wrong and the
         // attempt goes on without it: retrying after each later full step
         // cost the L-track warm solve 3 wasted factorizations, and the study
-        // a failure and about 10% of its median (docs/solver.md).
+        // a failure and about 10% of its median (docs/solver.md). Only a
+        // thousandfold decrease earns one retry.
         let mut active_rejected = false;
+        // The merit when a trial was rejected, and whether the one retry
+        // (`active_set_retry_after`) has been spent.
+        let mut rejected_merit = f64::INFINITY;
+        let mut retried = false;
         // Iterations since the Jacobian in `w.jac` was evaluated (at `w.z`
         // when 0). Only `jacobian_reuse_ratio` makes it positive.
         let mut jacobian_age = 0usize;
@@ -606,6 +611,19 @@ impl Solver {
             // with the Jacobian of this point. It must cut the merit by
             // `ratio` outright: against the non-monotone reference it led
             // the cold racing solves astray.
+            // Far below the merit of the rejection the iterate is in
+            // Newton's region, where the guess is likely right: one more
+            // trial (the L-track warm solve: 9 -> 8 iterations).
+            if active_rejected
+                && !retried
+                && last_step_full_newton
+                && settings
+                    .active_set_retry_after
+                    .is_some_and(|r| merit <= r * rejected_merit)
+            {
+                active_rejected = false;
+                retried = true;
+            }
             let try_active_set = jacobian_age == 0
                 && (last_step_full_newton || counts.iterations == first_iteration)
                 && !active_rejected
@@ -624,6 +642,9 @@ impl Solver {
                     }
                     .filter(|&m| m <= ratio * merit);
                     active_rejected = trial.is_none();
+                    if active_rejected {
+                        rejected_merit = merit;
+                    }
                     trial.map(|m| LineSearch::Accepted {
                         step: 1.0,
                         trials: 1,

@@ -217,8 +217,17 @@ pub struct SolverSettings {
     /// of an attempt waits until its merit has fallen to this fraction of
     /// the attempt's starting merit (`1` tries at the start). Far from the
     /// solution the active-set guess is usually wrong, and one rejected
-    /// trial ends the trials of the attempt. In `(0, 1]`; default `1`.
+    /// trial ends the trials of the attempt (but see
+    /// [`active_set_retry_after`](Self::active_set_retry_after)). In
+    /// `(0, 1]`; default `1`.
     pub active_set_after_decrease: f64,
+    /// With [`active_set_steps`](Self::active_set_steps) on: after a
+    /// rejected trial, try once more (after a full step) when the merit has
+    /// fallen to this fraction of its value at the rejection; `None` never
+    /// retries. On the racing study it cut the iterations of the
+    /// closed-loop solves by 5-6% over seeds 0, 1 and 2 with no more failed
+    /// solves (docs/performance.md). In `(0, 1)`; default `1e-3`.
+    pub active_set_retry_after: Option<f64>,
     /// Stall detection: this many consecutive iterations with steps shorter
     /// than `stall_step` and a merit decrease below `stall_decrease` (as a
     /// fraction) end the solve as [`Stalled`](super::SolveStatus::Stalled).
@@ -374,6 +383,7 @@ impl Default for SolverSettings {
             chord_steps: false,
             active_set_steps: None,
             active_set_after_decrease: 1.0,
+            active_set_retry_after: Some(1e-3),
             stall_iterations: 10,
             stall_step: 1e-3,
             stall_decrease: 0.1,
@@ -408,6 +418,11 @@ impl SolverSettings {
             && !(r > 0.0 && r < 1.0)
         {
             return bad("active_set_steps", r, "in (0, 1)");
+        }
+        if let Some(r) = self.active_set_retry_after
+            && !(r > 0.0 && r < 1.0)
+        {
+            return bad("active_set_retry_after", r, "in (0, 1)");
         }
         if !(self.stall_step > 0.0 && self.stall_step <= 1.0) {
             return bad("stall_step", self.stall_step, "in (0, 1]");

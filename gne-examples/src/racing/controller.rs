@@ -13,6 +13,15 @@ use super::game::{RELAXED_PENALTY, RacingGame};
 use super::plan::{first_input, shift_primal, shifted_start, zero_input_rollout};
 use crate::sim::{CarController, ControlStep, ControllerError, JointState, SolveOutcome};
 
+/// Iteration limit of every exact start but the last. A closed-loop start
+/// that has not converged in 40 iterations rarely does: in `gne study
+/// --races 100` (seed 0) 27 of 7 732 first starts that solved needed more,
+/// against 268 that failed after up to 100 iterations. Moving on to the
+/// next start sooner cut the study's closed-loop iterations by 15-17% over
+/// seeds 0, 1 and 2, with no more failed solves (docs/performance.md). The
+/// last start keeps the solver's own limit and its restarts.
+pub const EARLY_START_ITERATIONS: usize = 40;
+
 /// A car that plays the racing game each period.
 ///
 /// Each period it shifts its previous plan by one stage (the zero-input
@@ -37,6 +46,8 @@ pub struct GameController {
     last_exact: Option<GameSolution>,
     /// The current plan's primal point, if the car ever had one.
     plan: Option<Vec<f64>>,
+    /// The exact solver's own iteration limit (its last start's).
+    max_iterations: usize,
 }
 
 impl GameController {
@@ -57,6 +68,7 @@ impl GameController {
         relaxed.soften_shared(Some(RELAXED_PENALTY))?;
         let mut exact = GameSolver::new(game);
         let weights = SharedWeights::per_player(exact.structure()?, &[1.0, alpha])?;
+        let max_iterations = exact.settings().solver.max_iterations;
         Ok(Self {
             car,
             weights,
@@ -64,6 +76,7 @@ impl GameController {
             relaxed,
             last_exact: None,
             plan: None,
+            max_iterations,
         })
     }
 
@@ -151,9 +164,15 @@ impl GameController {
         // The solver's own restarts (`SolverSettings::restarts`) only on the
         // last start of each game: the other starts are cheaper alternatives,
         // and the restarts from the origin would repeat for each of them.
+        // The others also end sooner (`EARLY_START_ITERATIONS`).
         let last = exact_starts.len() - 1;
         for (k, start) in exact_starts.into_iter().enumerate() {
             set_restarts(&mut self.exact, k == last);
+            self.exact.settings_mut().solver.max_iterations = if k == last {
+                self.max_iterations
+            } else {
+                EARLY_START_ITERATIONS.min(self.max_iterations)
+            };
             let solution = self.exact.solve(&self.weights, start)?;
             if solution.is_solved() {
                 self.plan = Some(solution.x.clone());
