@@ -169,10 +169,14 @@ impl Default for RaceConfig {
     }
 }
 
-/// The default [`RaceConfig::near_miss_distance`]: 0.4, the racing games'
-/// safety distance (`racing::game::D_SAFE`), which the plans keep and the
-/// closed loop should too.
-pub const NEAR_MISS_DISTANCE: f64 = 0.4;
+/// The default [`RaceConfig::near_miss_distance`]: 0.35, halfway between
+/// the collision distance (0.3) and the racing games' safety distance
+/// (`racing::game::D_SAFE`, 0.4): a race closer than this lost more than
+/// half of the margin the plans keep. (The plans keep 0.4 at their stage
+/// points; between them, and with the plant's sub-steps, a closed loop
+/// whose cars run side by side dips a little below it in most races, so
+/// 0.4 itself would count nearly every close race.)
+pub const NEAR_MISS_DISTANCE: f64 = 0.35;
 
 fn default_near_miss_distance() -> f64 {
     NEAR_MISS_DISTANCE

@@ -98,6 +98,8 @@ fn scenarios_json_lists_the_scenario_files_and_study_runs_one_by_path() {
     close["race_seconds"] = serde_json::json!(0.3);
     let path = std::env::temp_dir().join(format!("gne-cli-scenario-{}.json", std::process::id()));
     std::fs::write(&path, close.to_string()).unwrap();
+    let out = std::env::temp_dir().join(format!("gne-cli-study-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
     let study = json(&[
         "study",
         "--scenario",
@@ -106,9 +108,24 @@ fn scenarios_json_lists_the_scenario_files_and_study_runs_one_by_path() {
         "2",
         "--jobs",
         "1",
+        "--out",
+        out.to_str().unwrap(),
         "--json",
     ]);
     std::fs::remove_file(&path).unwrap();
+    // Judged again from the store: every race without a collision is
+    // closer than 100 m, none is closer than the collision distance.
+    let dir = out.to_str().unwrap();
+    let wide = json(&["summarize", dir, "--near-miss-distance", "100", "--json"]);
+    let tight = json(&["summarize", dir, "--near-miss-distance", "0.3", "--json"]);
+    std::fs::remove_dir_all(&out).unwrap();
+    for (w, t) in [0, 1].map(|k| (&wide["scenarios"][k], &tight["scenarios"][k])) {
+        let races = w["races"].as_u64().unwrap();
+        let collisions = w["collisions"].as_u64().unwrap();
+        assert_eq!(w["near_misses"].as_u64(), Some(races - collisions));
+        assert_eq!(t["near_misses"], 0);
+        assert_eq!(w["wins"], t["wins"]);
+    }
     assert_eq!(study["races"], 2);
     let a = &study["scenarios"][0];
     assert_eq!(a["races"], 2);

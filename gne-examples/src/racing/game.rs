@@ -22,9 +22,6 @@ pub const DT: f64 = 0.1;
 pub const BETA_U: f64 = 0.1;
 /// Safety distance between the cars' centres at the stage instants (m).
 pub const D_SAFE: f64 = 0.4;
-
-// A study's near misses are races closer than the games allow.
-const _: () = assert!(D_SAFE == crate::sim::NEAR_MISS_DISTANCE);
 /// The default horizon.
 pub const DEFAULT_HORIZON: usize = 10;
 

@@ -149,7 +149,7 @@ impl GridTable {
         );
         self.table(
             &mut out,
-            "Collisions / near misses (closer than the games' safety distance, no collision) / failed solves (both cars)",
+            "Collisions / near misses (no collision, closer than the near-miss distance) / failed solves (both cars)",
             |c| {
                 Some(format!(
                     "{} / {} / {}",

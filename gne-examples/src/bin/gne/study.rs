@@ -9,7 +9,7 @@ use gne_examples::plot::{Figure, monte_carlo_figure, win_rate_figure};
 use gne_examples::racing::GameControllers;
 use gne_examples::study::{
     EgoPolicy, GridConfig, RaceScenario, RunOptions, Scenario, Shard, StudyConfig, StudySummary,
-    merge, run_grid, run_study, summarize_dir,
+    merge, read_study, run_grid, run_study, summarize as summarize_stored, summarize_dir,
 };
 
 use crate::output::{CliError, emit};
@@ -92,6 +92,10 @@ pub struct MergeArgs {
 pub struct SummarizeArgs {
     /// A study directory (`gne study --out`, a shard's, or a merged one).
     dir: PathBuf,
+    /// Judge near misses at this centre distance instead of the study's
+    /// own (the races are not run again).
+    #[arg(long)]
+    near_miss_distance: Option<f64>,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -105,7 +109,15 @@ pub fn merge_shards(args: &MergeArgs) -> Result<(), CliError> {
 
 /// `gne summarize`: a study's summary from its directory alone.
 pub fn summarize(args: &SummarizeArgs) -> Result<(), CliError> {
-    let summary = summarize_dir(&args.dir)?;
+    let summary = match args.near_miss_distance {
+        None => summarize_dir(&args.dir)?,
+        Some(d) => {
+            let mut study = read_study(&args.dir)?;
+            study.config.race.near_miss_distance = d;
+            study.config.validate()?;
+            summarize_stored(&study.config, &study.races, 0.0)?
+        }
+    };
     emit(args.json, &summary, || summary_text(&summary))
 }
 
