@@ -68,6 +68,21 @@ pub struct Scenario {
     pub policy: EgoPolicy,
 }
 
+impl Scenario {
+    /// The paper's two arms: A (ego `alpha = 1`, normalized) and B (ego
+    /// `alpha = 0.05`, aggressive), both fixed.
+    pub fn paper_arms() -> Vec<Self> {
+        [("A", 1.0), ("B", 0.05)]
+            .into_iter()
+            .map(|(name, ego_alpha)| Self {
+                name: name.into(),
+                ego_alpha,
+                policy: EgoPolicy::Fixed,
+            })
+            .collect()
+    }
+}
+
 /// How the ego chooses its `alpha`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -123,18 +138,7 @@ impl StudyConfig {
             v_max: [2.85, 3.0],
             opponent_alpha: 1.0,
             opponent_alpha_range: None,
-            scenarios: vec![
-                Scenario {
-                    name: "A".into(),
-                    ego_alpha: 1.0,
-                    policy: EgoPolicy::Fixed,
-                },
-                Scenario {
-                    name: "B".into(),
-                    ego_alpha: 0.05,
-                    policy: EgoPolicy::Fixed,
-                },
-            ],
+            scenarios: Scenario::paper_arms(),
         }
     }
 

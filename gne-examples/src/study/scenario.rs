@@ -22,7 +22,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::{EgoPolicy, InitialRanges, Scenario, StudyConfig, StudyError};
+use super::{InitialRanges, Scenario, StudyConfig, StudyError};
 use crate::sim::RaceConfig;
 use crate::track::Track;
 
@@ -167,18 +167,7 @@ impl RaceScenario {
             v_max: self.v_max,
             opponent_alpha: self.opponent_alpha,
             opponent_alpha_range: None,
-            scenarios: vec![
-                Scenario {
-                    name: "A".into(),
-                    ego_alpha: 1.0,
-                    policy: EgoPolicy::Fixed,
-                },
-                Scenario {
-                    name: "B".into(),
-                    ego_alpha: 0.05,
-                    policy: EgoPolicy::Fixed,
-                },
-            ],
+            scenarios: Scenario::paper_arms(),
         };
         config.validate()?;
         Ok(config)
