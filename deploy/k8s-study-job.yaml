@@ -28,7 +28,7 @@ spec:
           command: ["/bin/sh", "-c"]
           args:
             - >-
-              gne study --races 10000 --seed 0
+              gne study --scenario paper --races 10000 --seed 0
               --shard "${JOB_COMPLETION_INDEX}/16"
               --jobs 2 --out "/results/shard-${JOB_COMPLETION_INDEX}" --json
               > "/results/shard-${JOB_COMPLETION_INDEX}.json"

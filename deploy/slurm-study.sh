@@ -16,6 +16,7 @@ set -euo pipefail
 SHARDS=${SHARDS:?set SHARDS to the number of array tasks}
 RACES=${RACES:-10000}
 SEED=${SEED:-0}
+SCENARIO=${SCENARIO:-paper}   # a built-in name (gne scenarios) or a file every task can read
 OUT=${OUT:-results/study}
 GNE=${GNE:-./target/release/gne}
 EXTRA=${EXTRA:-}   # e.g. "--ego-policy adaptive" (must be the same for every shard)
@@ -29,6 +30,6 @@ fi
 
 i=${SLURM_ARRAY_TASK_ID:?run as an array job: sbatch --array=0-$((SHARDS - 1))}
 # shellcheck disable=SC2086
-"$GNE" study --races "$RACES" --seed "$SEED" --shard "$i/$SHARDS" \
+"$GNE" study --scenario "$SCENARIO" --races "$RACES" --seed "$SEED" --shard "$i/$SHARDS" \
     --jobs "${SLURM_CPUS_PER_TASK:-2}" --out "$OUT/shard-$i" --json $EXTRA \
     > "$OUT/shard-$i.json"
