@@ -271,7 +271,10 @@ impl Solver {
         let beta: Vec<f64> = free.iter().map(|&f| if f { 1.0 } else { 0.0 }).collect();
         self.matrix.use_pivot_slot(PivotSlot::Linearization);
         self.matrix.assemble(&alpha, &beta, jac, 0.0);
-        let mut probe = vec![0.0; n];
+        // A right side of ones, not zeros: the solve's backward-error check
+        // is what rejects a reused pivot sequence that lost accuracy, and
+        // with `b = 0` (so `x = 0`) it would accept anything.
+        let mut probe = vec![1.0; n];
         let result = self.matrix.factor_and_solve(&mut probe, false);
         self.matrix.use_pivot_slot(PivotSlot::Newton);
         result
