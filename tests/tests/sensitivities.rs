@@ -322,4 +322,56 @@ mod exact_parameters {
             );
         }
     }
+
+    /// `dx/dA_q` of `Pulled` under each way the budget can bind (hard,
+    /// quadratic and exact penalties) against central differences of
+    /// re-solves in `A_q`: the weight's right side is read from the
+    /// Jacobian, the differences evaluate nothing of it.
+    #[test]
+    fn weight_derivatives_match_re_solves_for_hard_and_softened_budgets() {
+        use gne_core::game::{GameSolverSettings, SharedPenalty};
+        let settings = SensitivitySettings::default();
+        let (t, a) = (0.8, 2.0);
+        for penalty in [
+            None,
+            Some(SharedPenalty::Quadratic { weight: 10.0 }),
+            Some(SharedPenalty::Exact { weight: 5.0 }),
+        ] {
+            let mut solver_settings = GameSolverSettings::default();
+            solver_settings.solver.tolerance = 1e-13;
+            let mut solver = GameSolver::with_settings(Pulled { t }, solver_settings);
+            solver.soften_shared(penalty).unwrap();
+            let structure = solver.structure().unwrap().clone();
+            let solve = |solver: &mut GameSolver<Pulled>, a: f64| {
+                let w = SharedWeights::per_player(&structure, &[1.0, a]).unwrap();
+                let eq = solver.solve(&w, Start::Cold).unwrap();
+                assert!(eq.is_solved(), "{penalty:?}, a = {a}");
+                eq
+            };
+            let eq = solve(&mut solver, a);
+            assert!(eq.sigma[0] > 1e-3, "{penalty:?}: the budget binds");
+            let d = solver
+                .sensitivities(&eq, &settings)
+                .unwrap()
+                .weight(1)
+                .unwrap();
+            assert!(d.degenerate.is_empty());
+            assert!(
+                d.dx.iter().any(|v| v.abs() > 1e-2),
+                "{penalty:?}: {:?}",
+                d.dx
+            );
+            for h in [1e-3, 1e-4] {
+                let (plus, minus) = (solve(&mut solver, a + h), solve(&mut solver, a - h));
+                for i in 0..2 {
+                    let fd = (plus.x[i] - minus.x[i]) / (2.0 * h);
+                    assert!(
+                        (d.dx[i] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                        "{penalty:?}, h = {h}, x{i}: {} vs {fd}",
+                        d.dx[i]
+                    );
+                }
+            }
+        }
+    }
 }

@@ -31,8 +31,9 @@
 //! listed in [`Derivative::degenerate`], so that a caller can tell.
 //!
 //! How `dF/dp` is obtained:
-//! - a weight: exactly, since `F` is linear in the weights (`F` at `A_i +
-//!   1` minus `F` at `A_i`);
+//! - a weight: exactly, from the Jacobian at the solution (`F` is linear
+//!   in the weights, and the Jacobian's `sigma` columns hold them, see
+//!   `weight_rhs`): no evaluation;
 //! - a parameter of the game: a central difference of `F` at the fixed
 //!   solution (not of re-solves) with step
 //!   [`SensitivitySettings::parameter_step`] `* (1 + |p|)`, which for smooth
@@ -110,7 +111,8 @@ pub struct Sensitivities<'s, G: Game> {
     weights: SharedWeights,
     z: Vec<f64>,
     x: Vec<f64>,
-    f0: Vec<f64>,
+    /// The Jacobian at the solution (pattern order).
+    jac: Vec<f64>,
     states: Vec<ComponentState>,
     degenerate: Vec<usize>,
 }
@@ -162,7 +164,7 @@ impl<G: Game> GameSolver<G> {
         }
         let z = solution.report.z.clone();
         let tol = settings.active_tolerance;
-        let (f0, states) = self.with_compiled(&solution.weights, |system, solver| {
+        let (jac, states) = self.with_compiled(&solution.weights, |system, solver| {
             check_finite("solution z", &z, system.dim())?;
             let mut f = vec![0.0; system.dim()];
             let mut jac = vec![0.0; system.pattern().nnz()];
@@ -172,7 +174,7 @@ impl<G: Game> GameSolver<G> {
             let states = classify(&z, &f, system.lower(), system.upper(), tol);
             let free: Vec<bool> = states.iter().map(|&s| s == ComponentState::Free).collect();
             solver.factor_linearization(&jac, &free)?;
-            Ok((f, states))
+            Ok((jac, states))
         })?;
         let degenerate = (0..states.len())
             .filter(|&j| states[j] == ComponentState::Degenerate)
@@ -183,7 +185,7 @@ impl<G: Game> GameSolver<G> {
             weights: solution.weights.clone(),
             x: solution.x.clone(),
             z,
-            f0,
+            jac,
             states,
             degenerate,
         })
@@ -317,29 +319,47 @@ impl<G: Game> Sensitivities<'_, G> {
         Ok(dot(&adjoint.y, &r))
     }
 
-    /// `r` for player `player`'s weight: `F` is linear in the weights.
+    /// `r` for player `player`'s weight. `F` is linear in the weights: they
+    /// enter only player `i`'s stationarity rows, as `A_i[r] sigma_r
+    /// ds_r/dx_j`, whose Jacobian entry in the column of `sigma_r` is
+    /// `A_i[r] ds_r/dx_j`. So `dF_j/dA_i[r] = J[j, sigma_r] sigma_r / A_i[r]`,
+    /// read from the Jacobian at the solution without evaluating anything.
+    /// (A lone active player's multipliers are its own: its `F` does not
+    /// depend on the weights.)
     fn weight_rhs(&mut self, player: usize) -> Result<Vec<f64>, GameError> {
-        let (num_players, m) = (self.weights.num_players(), self.weights.num_shared());
+        let num_players = self.weights.num_players();
         if player >= num_players {
             return Err(GameError::UnknownPlayer {
                 player,
                 num_players,
             });
         }
-        let mut values: Vec<f64> = (0..num_players)
-            .flat_map(|p| self.weights.player(p).to_vec())
-            .collect();
-        for w in &mut values[player * m..(player + 1) * m] {
-            *w += 1.0;
-        }
-        let moved = SharedWeights::from_row_major(num_players, m, values)?;
-        let z = &self.z;
-        let f1 = self.solver.with_compiled(&moved, |system, _| {
-            let mut f = vec![0.0; system.dim()];
-            system.residual(z, &mut f);
-            Ok(f)
+        let (z, jac, weights) = (&self.z, &self.jac, &self.weights);
+        let df = self.solver.with_compiled(weights, |system, _| {
+            let layout = system.layout();
+            let mut df = vec![0.0; z.len()];
+            let rows = match layout.player_primal_range(player) {
+                Some(rows) if layout.active_players().len() > 1 => rows,
+                _ => return Ok(df),
+            };
+            let pattern = system.pattern();
+            let (cp, ri) = (pattern.col_ptrs(), pattern.row_indices());
+            let shared_rows = layout.sigma_shared_rows();
+            for (k, col) in layout.sigma_range().enumerate() {
+                let sigma = z[col];
+                if sigma == 0.0 {
+                    continue;
+                }
+                let scale = sigma / weights.weight(player, shared_rows[k]);
+                for q in cp[col]..cp[col + 1] {
+                    if rows.contains(&ri[q]) {
+                        df[ri[q]] += jac[q] * scale;
+                    }
+                }
+            }
+            Ok(df)
         })?;
-        Ok(self.rhs(|j| f1[j] - self.f0[j], |_| 0.0))
+        Ok(self.rhs(|j| df[j], |_| 0.0))
     }
 
     /// `r` for a parameter, and the partial derivatives of the costs.
