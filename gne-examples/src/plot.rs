@@ -118,9 +118,22 @@ pub trait Figure {
     }
 }
 
-/// Draws the legend of `chart`'s labelled series, in every figure's style.
+/// Draws the legend of `chart`'s labelled series, in every figure's style,
+/// at the middle of the right edge.
 fn draw_legend<'a, DB, CT>(
     chart: &mut plotters::chart::ChartContext<'a, DB, CT>,
+) -> Result<(), PlotError>
+where
+    DB: plotters::prelude::DrawingBackend + 'a,
+    CT: plotters::coord::CoordTranslate,
+{
+    draw_legend_at(chart, plotters::chart::SeriesLabelPosition::MiddleRight)
+}
+
+/// [`draw_legend`] at `position`.
+fn draw_legend_at<'a, DB, CT>(
+    chart: &mut plotters::chart::ChartContext<'a, DB, CT>,
+    position: plotters::chart::SeriesLabelPosition,
 ) -> Result<(), PlotError>
 where
     DB: plotters::prelude::DrawingBackend + 'a,
@@ -129,6 +142,7 @@ where
     use plotters::style::{Color, WHITE};
     chart
         .configure_series_labels()
+        .position(position)
         .background_style(WHITE.mix(0.85))
         .border_style(AXIS_COLOUR)
         .draw()

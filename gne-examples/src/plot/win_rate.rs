@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::style::{log_range, series_colour};
 use super::{
-    Figure, PlotError, check_alpha, check_finite, draw_alpha_mesh, draw_error, draw_legend,
+    Figure, PlotError, check_alpha, check_finite, draw_alpha_mesh, draw_error, draw_legend_at,
 };
 
 /// One cell of a study grid.
@@ -119,8 +119,10 @@ impl Figure for WinRateFigure {
                     )
                     .map_err(draw_error)?;
             }
+            // Upper right: win rates near 1 are rare, and the middle of the
+            // right edge is where a falling curve of large alphas runs.
             if count > 0 {
-                draw_legend(&mut chart)?;
+                draw_legend_at(&mut chart, SeriesLabelPosition::UpperRight)?;
             }
             root.present().map_err(draw_error)?;
         }
