@@ -54,7 +54,8 @@ pub(crate) struct PivotingLu {
     next_preferred: Vec<usize>,
     /// Reached rows in depth-first postorder.
     reached: Vec<usize>,
-    /// Depth-first search stack (rows) and the next child to visit per level.
+    /// Depth-first search stack (rows) and, per level, the position in
+    /// `l_row` of the next child to visit.
     stack: Vec<usize>,
     child: Vec<usize>,
 }
@@ -194,41 +195,57 @@ impl PivotingLu {
             self.mark.fill(0);
             self.stamp = 1;
         }
-        self.reached.clear();
+        // Locals, so that the search keeps its vectors in registers (through
+        // `self` every access reloads them: this search was a third of a
+        // pivoting factorization).
+        let stamp = self.stamp;
+        let (mark, stack, child, reached) = (
+            self.mark.as_mut_slice(),
+            &mut self.stack,
+            &mut self.child,
+            &mut self.reached,
+        );
+        let (row_step, l_ptr, l_row) = (&self.row_step, &self.l_ptr, &self.l_row);
+        reached.clear();
         for &root in start {
-            if self.mark[root] == self.stamp {
+            if mark[root] == stamp {
                 continue;
             }
-            self.mark[root] = self.stamp;
-            self.stack.push(root);
-            self.child.push(0);
-            while let Some(&r) = self.stack.last() {
-                let k = self.row_step[r];
-                let (begin, end) = if k == UNPIVOTED {
-                    (0, 0)
-                } else {
-                    (self.l_ptr[k], self.l_ptr[k + 1])
+            mark[root] = stamp;
+            stack.push(root);
+            // The next entry of the row's `L` column to visit.
+            child.push(match row_step[root] {
+                UNPIVOTED => 0,
+                k => l_ptr[k],
+            });
+            while let Some(&r) = stack.last() {
+                let end = match row_step[r] {
+                    UNPIVOTED => 0,
+                    k => l_ptr[k + 1],
                 };
-                let level = self.child.len() - 1;
+                let cursor = child.last_mut().expect("a level per stacked row");
                 let mut next = None;
-                while begin + self.child[level] < end {
-                    let i = self.l_row[begin + self.child[level]];
-                    self.child[level] += 1;
-                    if self.mark[i] != self.stamp {
-                        self.mark[i] = self.stamp;
+                while *cursor < end {
+                    let i = l_row[*cursor];
+                    *cursor += 1;
+                    if mark[i] != stamp {
+                        mark[i] = stamp;
                         next = Some(i);
                         break;
                     }
                 }
                 match next {
                     Some(i) => {
-                        self.stack.push(i);
-                        self.child.push(0);
+                        stack.push(i);
+                        child.push(match row_step[i] {
+                            UNPIVOTED => 0,
+                            k => l_ptr[k],
+                        });
                     }
                     None => {
-                        self.stack.pop();
-                        self.child.pop();
-                        self.reached.push(r);
+                        stack.pop();
+                        child.pop();
+                        reached.push(r);
                     }
                 }
             }
