@@ -17,6 +17,7 @@ use gne_examples::bicycle::{
     ACCEL_LIMIT, L_F, L_R, STEER_LIMIT, initial_state, rk4_step, simulate,
 };
 use gne_examples::racing::game::{D_SAFE, DEFAULT_HORIZON, DT};
+use gne_examples::racing::controller::NONMONOTONE_MEMORY;
 use gne_examples::racing::plan::zero_input_rollout;
 use gne_examples::racing::sweep::qualitative_initial_states;
 use gne_examples::racing::{GameController, GameControllers, RELAXED_PENALTY, RacingGame};
@@ -33,6 +34,10 @@ const N: usize = 6;
 /// zero-input rollout with the solver's default settings.
 fn exact(track: &Track, init: JointState, v_max: [f64; 2], n: usize, alpha: f64) -> GameSolution {
     let mut solver = GameSolver::new(RacingGame::new(track.clone(), init, v_max, n));
+    // The controller's line search: the racing game has several
+    // equilibria, and which one a solve from the rollout reaches can
+    // depend on it.
+    solver.settings_mut().solver.nonmonotone_memory = NONMONOTONE_MEMORY;
     let structure = solver.structure().unwrap().clone();
     let weights = SharedWeights::per_player(&structure, &[1.0, alpha]).unwrap();
     let rollout = zero_input_rollout(solver.game()).unwrap();

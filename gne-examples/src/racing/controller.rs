@@ -22,6 +22,15 @@ use crate::sim::{CarController, ControlStep, ControllerError, JointState, SolveO
 /// last start keeps the solver's own limit and its restarts.
 pub const EARLY_START_ITERATIONS: usize = 40;
 
+/// The exact game's nonmonotone line-search memory (the solver's default
+/// is 5): each step may raise the merit up to the largest of the last 15
+/// iterates'. Over `gne study --races 100` with seeds 0, 1 and 2 (8 000
+/// controller calls each) it cut the closed-loop iterations by 9.5% in sum
+/// (seed 0 +3.3%, seeds 1 and 2 -12% and -16%) and the failed solves from
+/// 35 to 15; memories 10, 20 and 40 gave -6.7%, -7.6% and -3.7%
+/// (docs/performance.md, eighth round).
+pub const NONMONOTONE_MEMORY: usize = 15;
+
 /// A car that plays the racing game each period.
 ///
 /// Each period it shifts its previous plan by one stage (the zero-input
@@ -67,6 +76,7 @@ impl GameController {
         let mut relaxed = GameSolver::new(game.clone());
         relaxed.soften_shared(Some(RELAXED_PENALTY))?;
         let mut exact = GameSolver::new(game);
+        exact.settings_mut().solver.nonmonotone_memory = NONMONOTONE_MEMORY;
         let weights = SharedWeights::per_player(exact.structure()?, &[1.0, alpha])?;
         let max_iterations = exact.settings().solver.max_iterations;
         Ok(Self {
