@@ -16,8 +16,8 @@ use gne_core::game::{
 use gne_examples::bicycle::{
     ACCEL_LIMIT, L_F, L_R, STEER_LIMIT, initial_state, rk4_step, simulate,
 };
-use gne_examples::racing::game::{D_SAFE, DEFAULT_HORIZON, DT};
 use gne_examples::racing::controller::NONMONOTONE_MEMORY;
+use gne_examples::racing::game::{D_SAFE, DEFAULT_HORIZON, DT};
 use gne_examples::racing::plan::zero_input_rollout;
 use gne_examples::racing::sweep::qualitative_initial_states;
 use gne_examples::racing::{GameController, GameControllers, RELAXED_PENALTY, RacingGame};
