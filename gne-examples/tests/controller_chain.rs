@@ -31,7 +31,8 @@ const V_MAX: [f64; 2] = [3.0, 3.0];
 const N: usize = 6;
 
 /// The exact game at `init` with weights `[1, alpha]`, solved from the
-/// zero-input rollout with the solver's default settings.
+/// zero-input rollout with the solver's default settings but the
+/// controller's line-search memory.
 fn exact(track: &Track, init: JointState, v_max: [f64; 2], n: usize, alpha: f64) -> GameSolution {
     let mut solver = GameSolver::new(RacingGame::new(track.clone(), init, v_max, n));
     // The controller's line search: the racing game has several
