@@ -196,8 +196,7 @@ impl PivotingLu {
             self.stamp = 1;
         }
         // Locals, so that the search keeps its vectors in registers (through
-        // `self` every access reloads them: this search was a third of a
-        // pivoting factorization).
+        // `self` every access reloads them).
         let stamp = self.stamp;
         let (mark, stack, child, reached) = (
             self.mark.as_mut_slice(),
@@ -206,6 +205,11 @@ impl PivotingLu {
             &mut self.reached,
         );
         let (row_step, l_ptr, l_row) = (&self.row_step, &self.l_ptr, &self.l_row);
+        // Where a row's `L` column starts in `l_row` (empty if unpivoted).
+        let first_child = |r: usize| match row_step[r] {
+            UNPIVOTED => 0,
+            k => l_ptr[k],
+        };
         reached.clear();
         for &root in start {
             if mark[root] == stamp {
@@ -213,11 +217,7 @@ impl PivotingLu {
             }
             mark[root] = stamp;
             stack.push(root);
-            // The next entry of the row's `L` column to visit.
-            child.push(match row_step[root] {
-                UNPIVOTED => 0,
-                k => l_ptr[k],
-            });
+            child.push(first_child(root));
             while let Some(&r) = stack.last() {
                 let end = match row_step[r] {
                     UNPIVOTED => 0,
@@ -237,10 +237,7 @@ impl PivotingLu {
                 match next {
                     Some(i) => {
                         stack.push(i);
-                        child.push(match row_step[i] {
-                            UNPIVOTED => 0,
-                            k => l_ptr[k],
-                        });
+                        child.push(first_child(i));
                     }
                     None => {
                         stack.pop();
