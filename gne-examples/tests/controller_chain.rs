@@ -424,10 +424,7 @@ fn the_command_factory_gives_each_car_its_own_alpha() {
         initial_state(&track, 0.45, 0.05, 2.5),
     ];
     let horizon = 6;
-    let factory = GameControllers {
-        horizon,
-        ..Default::default()
-    };
+    let factory = GameControllers::new(horizon);
     let alphas = [config.opponent_alpha, scenario.ego_alpha];
     for car in 0..2 {
         let request = ControllerRequest {

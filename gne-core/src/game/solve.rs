@@ -88,6 +88,7 @@ impl Default for GameSolverSettings {
     }
 }
 
+#[derive(Clone)]
 struct Cache<K> {
     structure: GameStructure<K>,
     /// The shape `structure` was built for.
@@ -221,6 +222,57 @@ pub struct GameSolver<G: Game> {
     /// The penalties in force must be re-read or re-set.
     penalties_changed: bool,
     rebuilds: usize,
+}
+
+/// A copy with everything compiled so far, for solving games of the same
+/// shape without compiling again (a compilation sorts the KKT pattern and
+/// runs the symbolic analysis; a copy is a few memory copies). The copy
+/// also carries the solver's state, such as the pivot sequences its LU
+/// reuses, so it solves exactly as the original would from here: to make
+/// many solvers that each behave like a new one, compile one, never solve
+/// with it, and copy it.
+///
+/// ```
+/// use gne_core::game::*;
+/// gne_macros::game! {
+///     #[derive(Clone)]
+///     struct ThreeCars {
+///         params { x0: [f64; 3] }
+///         player car1 { var x; var v; minimize -x + car2.x + v * v / 2.0; subject_to { x == x0[0] + v; } }
+///         player car2 { var x; var v; minimize -x + car1.x + v * v / 2.0; subject_to { x == x0[1] + v; } }
+///         player car3 { var x; var v; minimize -car1.x + car2.x + v * v / 2.0; subject_to { x == x0[2] + v; } }
+///         shared { car2.x <= car3.x; }
+///     }
+/// }
+/// # fn main() -> Result<(), GameError> {
+/// let mut template = GameSolver::new(ThreeCars { x0: [0.0, 0.5, 0.75] });
+/// let weights = SharedWeights::normalized(template.structure()?); // compiles
+/// for x3 in [0.75, 0.9] {
+///     let mut copy = template.clone();
+///     copy.update_params(|g| g.x0[2] = x3)?;
+///     let mut fresh = GameSolver::new(ThreeCars { x0: [0.0, 0.5, x3] });
+///     let (a, b) = (copy.solve(&weights, Start::Cold)?, fresh.solve(&weights, Start::Cold)?);
+///     assert_eq!(a.x, b.x); // the same iterations, to the last bit
+/// }
+/// assert_eq!(template.rebuilds(), 1); // compiled once for both copies
+/// # Ok(()) }
+/// ```
+impl<G> Clone for GameSolver<G>
+where
+    G: Game + Clone,
+    G::Key: Clone,
+{
+    fn clone(&self) -> Self {
+        Self {
+            game: self.game.clone(),
+            settings: self.settings.clone(),
+            cache: self.cache.clone(),
+            params_changed: self.params_changed,
+            shared_override: self.shared_override,
+            penalties_changed: self.penalties_changed,
+            rebuilds: self.rebuilds,
+        }
+    }
 }
 
 impl<G: Game> GameSolver<G> {

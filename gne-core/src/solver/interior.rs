@@ -38,7 +38,7 @@ const INTERIOR_START_OFFSET: f64 = 1.0;
 const MAX_NON_FINITE_HALVINGS: usize = 30;
 
 /// The vectors of the interior-point iteration, allocated at its first use.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub(crate) struct InteriorWork {
     /// Multipliers of the lower bounds (0 where there is none).
     w: Vec<f64>,

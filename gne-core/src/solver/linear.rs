@@ -68,6 +68,7 @@ pub(crate) enum PivotSlot {
 }
 
 /// One pivot sequence: the entries it covers and its refactorization.
+#[derive(Clone)]
 struct PivotSequence {
     /// Entries that have been nonzero since the pattern was built: the
     /// pivoting LU sees only these, so that the factors carry no fill from
@@ -110,6 +111,7 @@ impl PivotSequence {
 /// ([`StaticLu`]); when a pivot is too small or the solve is inaccurate, a
 /// threshold partial pivoting LU ([`PivotingLu`]) chooses a new row order,
 /// keeping the old pivot rows wherever they are still acceptable.
+#[derive(Clone)]
 pub(crate) struct NewtonMatrix {
     n: usize,
     structure: SymbolicSparseColMat<usize>,
@@ -523,6 +525,19 @@ fn column_order(structure: &SymbolicSparseColMat<usize>) -> Result<Vec<usize>, S
     Ok(symbolic.col_perm().arrays().0.to_vec())
 }
 
+impl Clone for Supernodal {
+    /// The analysis and the factors are copied; the scratch space is
+    /// allocated anew (its contents do not outlive a call, and like any
+    /// clone's allocation, a failure aborts).
+    fn clone(&self) -> Self {
+        Self {
+            symbolic: self.symbolic.clone(),
+            numeric: self.numeric.clone(),
+            memory: MemBuffer::new(Self::scratch(&self.symbolic)),
+        }
+    }
+}
+
 impl Supernodal {
     /// The symbolic analysis for the supernodal LU; `None` if faer fails
     /// (then the solver keeps the refactorization).
@@ -532,16 +547,19 @@ impl Supernodal {
             ..Default::default()
         };
         let symbolic = factorize_symbolic_lu(structure, params).ok()?;
-        let req = StackReq::any_of(&[
-            symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()),
-            symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
-        ]);
-        let memory = MemBuffer::try_new(req).ok()?;
         Some(Self {
+            memory: MemBuffer::try_new(Self::scratch(&symbolic)).ok()?,
             symbolic,
             numeric: NumericLu::new(),
-            memory,
         })
+    }
+
+    /// The scratch space the numeric LU and its solve need.
+    fn scratch(symbolic: &SymbolicLu<usize>) -> StackReq {
+        StackReq::any_of(&[
+            symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()),
+            symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
+        ])
     }
 
     fn factor_and_solve(

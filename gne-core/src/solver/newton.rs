@@ -44,7 +44,7 @@ use crate::mcp::{JacobianPattern, Mcp, natural_residual, validate_bounds};
 /// assert!(report.is_solved());
 /// assert!((report.z[0] - 0.5).abs() < 1e-8 && report.z[1].abs() < 1e-8);
 /// ```
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Solver {
     settings: SolverSettings,
     pattern: JacobianPattern,
@@ -55,7 +55,7 @@ pub struct Solver {
 }
 
 /// Every vector an iteration needs, allocated once.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 struct Workspace {
     bounds: Bounds,
     z: Vec<f64>,

@@ -1,22 +1,43 @@
 //! Closed-loop racing with game-solving cars: the controller factory that
-//! plugs [`GameController`] into the simulator and the Monte Carlo study.
+//! plugs [`GameController`](super::GameController) into the simulator and the Monte Carlo study.
+
+use std::sync::{Arc, Mutex, PoisonError};
 
 use crate::sim::{CarController, ControllerError};
-use crate::study::{ControllerFactory, ControllerRequest, EgoPolicy};
+use crate::study::{ControllerFactory, ControllerRequest, EgoPolicy, StudyConfig};
+use crate::track::TrackDescription;
 
 use super::game::{DEFAULT_HORIZON, RacingGame};
-use super::{AdaptiveController, AdaptiveSettings, GameController};
+use super::{AdaptiveController, AdaptiveSettings, ControllerTemplate};
 
-/// Makes a [`GameController`] per car and race: the car solves the racing
+/// Makes a [`GameController`](super::GameController) per car and race: the car solves the racing
 /// game of horizon `horizon` on the study's track with both cars' top
 /// speeds, believing `alpha` as the request says; an ego of an
 /// [`EgoPolicy::Adaptive`] scenario is an [`AdaptiveController`].
-#[derive(Debug, Clone, Copy)]
+///
+/// The game is compiled once per study configuration (track and speed
+/// limits) and each controller copied from that [`ControllerTemplate`]:
+/// compiling a controller's two solvers cost 5% of `gne study`'s
+/// instructions when each race compiled its own. A copy behaves exactly as
+/// a newly built controller, so the results do not depend on which
+/// worker ran which race.
+#[derive(Debug, Clone)]
 pub struct GameControllers {
     /// The game's horizon `N`.
     pub horizon: usize,
     /// How an adaptive ego moves its estimate.
     pub adaptive: AdaptiveSettings,
+    templates: Templates,
+}
+
+impl GameControllers {
+    /// Controllers with horizon `horizon` and the default adaptive settings.
+    pub fn new(horizon: usize) -> Self {
+        Self {
+            horizon,
+            ..Self::default()
+        }
+    }
 }
 
 impl Default for GameControllers {
@@ -25,7 +46,60 @@ impl Default for GameControllers {
         Self {
             horizon: DEFAULT_HORIZON,
             adaptive: AdaptiveSettings::default(),
+            templates: Templates::default(),
         }
+    }
+}
+
+/// The compiled games met so far, by what a game is built from besides
+/// the horizon (fixed per factory) and the initial state (a parameter).
+#[derive(Default)]
+struct Templates(Mutex<Vec<(GameKey, Arc<ControllerTemplate>)>>);
+
+#[derive(PartialEq)]
+struct GameKey {
+    track: TrackDescription,
+    v_max: [f64; 2],
+}
+
+impl Templates {
+    /// The template for `config`'s game, compiled at the first request.
+    fn get(
+        &self,
+        config: &StudyConfig,
+        request: &ControllerRequest<'_>,
+        horizon: usize,
+    ) -> Result<Arc<ControllerTemplate>, ControllerError> {
+        let key = GameKey {
+            track: config.track.description().clone(),
+            v_max: config.v_max,
+        };
+        // A worker that panicked left the list whole (a push is the only
+        // change), so a poisoned lock is still usable.
+        let mut list = self.0.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some((_, template)) = list.iter().find(|(k, _)| *k == key) {
+            return Ok(Arc::clone(template));
+        }
+        let game = RacingGame::new(config.track.clone(), request.initial, config.v_max, horizon);
+        let template = Arc::new(ControllerTemplate::new(game).map_err(ControllerError::new)?);
+        list.push((key, Arc::clone(&template)));
+        Ok(template)
+    }
+}
+
+impl Clone for Templates {
+    /// An empty list: a copy of the factory compiles its own games.
+    fn clone(&self) -> Self {
+        Self::default()
+    }
+}
+
+impl std::fmt::Debug for Templates {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let compiled = self.0.lock().map_or(0, |list| list.len());
+        f.debug_struct("Templates")
+            .field("compiled", &compiled)
+            .finish()
     }
 }
 
@@ -35,14 +109,10 @@ impl ControllerFactory for GameControllers {
         request: &ControllerRequest<'a>,
     ) -> Result<Box<dyn CarController + 'a>, ControllerError> {
         let config = request.config;
-        let game = RacingGame::new(
-            config.track.clone(),
-            request.initial,
-            config.v_max,
-            self.horizon,
-        );
-        let controller =
-            GameController::new(game, request.car, request.alpha).map_err(ControllerError::new)?;
+        let template = self.templates.get(config, request, self.horizon)?;
+        let controller = template
+            .controller(request.car, request.alpha, &request.initial)
+            .map_err(ControllerError::new)?;
         let ego = request.car == config.race.ego;
         if ego && request.scenario.policy == EgoPolicy::Adaptive {
             let adaptive =

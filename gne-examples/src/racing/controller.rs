@@ -44,6 +44,11 @@ pub const NONMONOTONE_MEMORY: usize = 15;
 /// [`SolveOutcome::Relaxed`]; if that fails too it keeps the shifted plan and
 /// applies its first input — the next input of its last successful plan,
 /// zero if it never had one — and reports [`SolveOutcome::Failed`].
+///
+/// Each controller compiles its game's two solvers, which costs about as
+/// much as two cold solves; a [`ControllerTemplate`] compiles them once for
+/// many controllers of the same game.
+#[derive(Clone)]
 pub struct GameController {
     car: usize,
     weights: SharedWeights,
@@ -67,12 +72,7 @@ impl GameController {
     /// [`GameError`] if the game cannot be built or `alpha` is not a positive
     /// finite number.
     pub fn new(game: RacingGame, car: usize, alpha: f64) -> Result<Self, GameError> {
-        if car > 1 {
-            return Err(GameError::InvalidParameter {
-                name: "car".into(),
-                reason: format!("the racing game has cars 0 and 1, not {car}"),
-            });
-        }
+        check_car(car)?;
         let mut relaxed = GameSolver::new(game.clone());
         relaxed.soften_shared(Some(RELAXED_PENALTY))?;
         let mut exact = GameSolver::new(game);
@@ -204,6 +204,81 @@ impl GameController {
         }
         Ok(SolveOutcome::Failed)
     }
+}
+
+/// A compiled racing game to copy [`GameController`]s from, one per car
+/// and race: a copy is what [`GameController::new`] builds for the same
+/// game (it solves the same iterates to the last bit), without compiling
+/// the two solvers again. The template itself never controls, so every
+/// copy starts as new.
+///
+/// ```
+/// use gne_examples::bicycle::initial_state;
+/// use gne_examples::racing::{ControllerTemplate, GameController, RacingGame};
+/// use gne_examples::sim::CarController;
+/// use gne_examples::track::Track;
+///
+/// let track = Track::straight();
+/// let init = [initial_state(&track, 1.0, 0.0, 1.5), initial_state(&track, 0.5, 0.1, 2.5)];
+/// let template = ControllerTemplate::new(RacingGame::new(track.clone(), init, [2.85, 3.0], 6))?;
+/// let mut copy = template.controller(1, 2.0, &init)?;
+/// let mut new = GameController::new(RacingGame::new(track, init, [2.85, 3.0], 6), 1, 2.0)?;
+/// let (a, b) = (copy.control(0, &init).unwrap(), new.control(0, &init).unwrap());
+/// assert_eq!(a.input, b.input);
+/// # Ok::<(), gne_core::game::GameError>(())
+/// ```
+#[derive(Clone)]
+pub struct ControllerTemplate {
+    controller: GameController,
+}
+
+impl ControllerTemplate {
+    /// Compiles `game`'s exact and relaxed solvers.
+    ///
+    /// # Errors
+    /// [`GameError`] if the game cannot be compiled.
+    pub fn new(game: RacingGame) -> Result<Self, GameError> {
+        let mut controller = GameController::new(game, 0, 1.0)?;
+        controller.relaxed.structure()?;
+        Ok(Self { controller })
+    }
+
+    /// The game the copies play (with the initial state it was built with).
+    pub fn game(&self) -> &RacingGame {
+        self.controller.exact.game()
+    }
+
+    /// A controller for car `car` that believes `alpha`, starting from the
+    /// joint state `initial`: [`GameController::new`] of this game with
+    /// that initial state.
+    ///
+    /// # Errors
+    /// As [`GameController::new`].
+    pub fn controller(
+        &self,
+        car: usize,
+        alpha: f64,
+        initial: &JointState,
+    ) -> Result<GameController, GameError> {
+        check_car(car)?;
+        let mut controller = self.controller.clone();
+        controller.car = car;
+        controller.set_alpha(alpha)?;
+        controller.exact.update_params(|g| g.init = *initial)?;
+        controller.relaxed.update_params(|g| g.init = *initial)?;
+        Ok(controller)
+    }
+}
+
+/// The racing game has cars 0 and 1.
+fn check_car(car: usize) -> Result<(), GameError> {
+    if car > 1 {
+        return Err(GameError::InvalidParameter {
+            name: "car".into(),
+            reason: format!("the racing game has cars 0 and 1, not {car}"),
+        });
+    }
+    Ok(())
 }
 
 /// A car's state one period on, as an equilibrium plan predicts it.

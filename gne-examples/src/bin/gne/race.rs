@@ -41,10 +41,7 @@ pub fn race(args: &RaceArgs) -> Result<(), CliError> {
         policy: Default::default(),
     }];
     config.validate()?;
-    let factory = GameControllers {
-        horizon: args.horizon,
-        ..Default::default()
-    };
+    let factory = GameControllers::new(args.horizon);
     let record = run_one(&config, 0, 0, &factory)?;
     if let Some(path) = &args.plot {
         let ego = config.race.ego;

@@ -290,10 +290,7 @@ pub fn study(args: &StudyArgs) -> Result<(), CliError> {
     } else {
         config.opponent_alpha_range = args.opponent_alpha_range;
     }
-    let factory = GameControllers {
-        horizon: run.horizon,
-        ..Default::default()
-    };
+    let factory = GameControllers::new(run.horizon);
     let mut run_options = options(run.jobs, &run.out)?;
     run_options.shard = args.shard;
     let results = run_study(&config, &factory, &run_options)?;
@@ -315,10 +312,7 @@ pub fn grid(args: &GridArgs) -> Result<(), CliError> {
         ego_alphas: args.alphas.clone(),
         reference_alpha: args.reference_alpha,
     };
-    let factory = GameControllers {
-        horizon: run.horizon,
-        ..Default::default()
-    };
+    let factory = GameControllers::new(run.horizon);
     let table = run_grid(&grid, &factory, &options(run.jobs, &run.out)?)?;
     if let Some(dir) = &run.out {
         win_rate_figure(&table).write_svg(&dir.join("study-grid.svg"))?;
