@@ -367,6 +367,38 @@ fn newton_converges_quadratically_near_a_regular_solution() {
     );
 }
 
+/// A step that lands within the tolerance ends the solve without a
+/// Jacobian there, even where the step's decrease does not qualify for
+/// reuse: `z^3 + z - 2 = 0` from `z = 1.1`, tolerance `0.05`. One Newton
+/// step gives `z = 1.00687`, `|F| = 0.0276`, a merit ratio of 0.004 (reuse
+/// asks for `1e-6` here), so the only Jacobian is the start's.
+#[test]
+fn a_converged_step_evaluates_no_jacobian_at_its_point() {
+    let pattern = JacobianPattern::from_entries(1, &[(0, 0)]).unwrap();
+    let mut problem = ClosureMcp::new(
+        vec![-INF],
+        vec![INF],
+        pattern,
+        |z: &[f64], f: &mut [f64]| f[0] = z[0].powi(3) + z[0] - 2.0,
+        |z: &[f64], jac: &mut [f64]| jac[0] = 3.0 * z[0] * z[0] + 1.0,
+    )
+    .unwrap();
+    let report = solve_with(
+        &mut problem,
+        &[1.1],
+        SolverSettings {
+            tolerance: 0.05,
+            jacobian_reuse_ratio: Some(1e-6),
+            ..Default::default()
+        },
+    );
+    assert!(report.is_solved());
+    assert_eq!(report.iterations, 1);
+    let newton = 1.1 - (1.1f64.powi(3) + 1.1 - 2.0) / (3.0 * 1.21 + 1.0);
+    assert!((report.z[0] - newton).abs() < 1e-15);
+    assert_eq!(report.jacobian_evaluations, 1);
+}
+
 /// With Jacobian reuse (the default) the same solve needs fewer Jacobians,
 /// still converges superlinearly (each step near the solution cuts the
 /// residual by at least 10x, the square root of the reuse ratio), and ends at the

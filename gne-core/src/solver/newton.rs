@@ -870,13 +870,17 @@ impl Solver {
                 && settings
                     .jacobian_reuse_ratio
                     .is_some_and(|r| merit <= r * previous_merit);
+            residual = natural_residual(&w.bounds.lower, &w.bounds.upper, &w.z, &w.f);
             if jacobian_done {
                 jacobian_age = 0;
-            } else if reuse {
+            } else if reuse || residual <= settings.tolerance {
+                // A point that meets the tolerance ends the solve: its
+                // Jacobian would never be used.
                 jacobian_age += 1;
             } else {
                 refresh_jacobian(problem, ncp, w, counts, &mut merit);
                 jacobian_age = 0;
+                residual = natural_residual(&w.bounds.lower, &w.bounds.upper, &w.z, &w.f);
             }
             if jacobian_age == 0 {
                 // A reused Jacobian was judged when it was evaluated.
@@ -888,7 +892,6 @@ impl Solver {
             // Its factors and weights are not those of a Fischer-Burmeister
             // matrix, which a chord step would reuse.
             last_step_active_set = step_kind == StepKind::ActiveSet;
-            residual = natural_residual(&w.bounds.lower, &w.bounds.upper, &w.z, &w.f);
             w.note_if_best(residual, merit);
             let stalled = residual > settings.tolerance
                 && (stall.stalled(step, merit, settings)
