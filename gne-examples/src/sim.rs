@@ -322,7 +322,10 @@ pub struct RaceOutcome {
     /// Per car, periods that fell back to a relaxed game
     /// ([`SolveOutcome::Relaxed`]).
     pub fallbacks: [usize; 2],
-    /// Per period, both cars' solve times in seconds.
+    /// Per period, both cars' solve times in seconds (the time of the solve
+    /// that gave the car its input: for two cars that share one solve,
+    /// [`twin_controllers`](crate::racing::twin_controllers), that solve's
+    /// time for both).
     pub solve_times_s: Vec<[f64; 2]>,
     /// Per car, its last estimate of the opponent's `alpha`, if its
     /// controller estimates one.

@@ -161,6 +161,33 @@ pub trait ControllerFactory: Sync {
         &self,
         request: &ControllerRequest<'a>,
     ) -> Result<Box<dyn CarController + 'a>, ControllerError>;
+
+    /// Both cars' controllers for one race (`requests[car]`), which
+    /// [`run_one`] asks for. The default makes each with
+    /// [`make`](Self::make); a factory may instead return two controllers
+    /// that share work, as long as each gives the inputs it would give
+    /// alone. `Err((car, error))` names the car whose controller failed.
+    fn make_pair<'a>(
+        &self,
+        requests: [&ControllerRequest<'a>; 2],
+    ) -> Result<[Box<dyn CarController + 'a>; 2], (usize, ControllerError)> {
+        make_each(self, requests)
+    }
+}
+
+/// Each of `requests`' controllers made on its own (the default
+/// [`ControllerFactory::make_pair`]).
+///
+/// # Errors
+/// The first car whose controller `factory` cannot make, with its error.
+pub fn make_each<'a, F: ControllerFactory + ?Sized>(
+    factory: &F,
+    requests: [&ControllerRequest<'a>; 2],
+) -> Result<[Box<dyn CarController + 'a>; 2], (usize, ControllerError)> {
+    Ok([
+        factory.make(requests[0]).map_err(|e| (0, e))?,
+        factory.make(requests[1]).map_err(|e| (1, e))?,
+    ])
 }
 
 impl<F> ControllerFactory for F
@@ -244,31 +271,28 @@ pub fn run_one(
     let initial = draw_initial(config, race);
     let opponent_alpha = draw_opponent_alpha(config, race);
     let ego = config.race.ego;
-    let make = |car: usize| {
-        let alpha = if car == ego {
+    let request = |car: usize| ControllerRequest {
+        car,
+        alpha: if car == ego {
             sc.ego_alpha
         } else {
             opponent_alpha
-        };
-        let request = ControllerRequest {
-            car,
-            alpha,
-            config,
-            scenario: sc,
-            race,
-            initial,
-        };
+        },
+        config,
+        scenario: sc,
+        race,
+        initial,
+    };
+    let requests = [request(0), request(1)];
+    let [mut car1, mut car2] =
         factory
-            .make(&request)
-            .map_err(|source| StudyError::Factory {
+            .make_pair([&requests[0], &requests[1]])
+            .map_err(|(car, source)| StudyError::Factory {
                 scenario: sc.name.clone(),
                 race,
                 car,
                 source,
-            })
-    };
-    let mut car1 = make(0)?;
-    let mut car2 = make(1)?;
+            })?;
     run_race(
         &config.track,
         &config.race,

@@ -21,8 +21,11 @@ use gne_examples::racing::game::{D_SAFE, DEFAULT_HORIZON, DT};
 use gne_examples::racing::plan::zero_input_rollout;
 use gne_examples::racing::sweep::qualitative_initial_states;
 use gne_examples::racing::{GameController, GameControllers, RELAXED_PENALTY, RacingGame};
+use gne_examples::sim::ControllerError;
 use gne_examples::sim::{CarController, ControlStep, JointState, SolveOutcome};
-use gne_examples::study::{ControllerFactory, ControllerRequest, Scenario, StudyConfig};
+use gne_examples::study::{
+    ControllerFactory, ControllerRequest, Scenario, StudyConfig, controller_factory, run_one,
+};
 use gne_examples::track::Track;
 use gne_macros::game;
 use num_dual::DualNum;
@@ -447,5 +450,45 @@ fn the_command_factory_gives_each_car_its_own_alpha() {
         assert!(gap(step.input, input(&other, car, 0)) > 1e-5, "car {car}");
         let longer = exact(&track, initial, config.v_max, DEFAULT_HORIZON, alphas[car]);
         assert!(gap(step.input, input(&longer, car, 0)) > 1e-5, "car {car}");
+    }
+}
+
+/// Two cars that believe the same `alpha` share one solve per period
+/// (`GameControllers::make_pair`), and the race is the one that two
+/// controllers of their own drive, period for period; cars that believe
+/// different `alpha`s keep their own.
+#[test]
+fn cars_that_believe_the_same_alpha_share_one_solve_and_race_as_apart() {
+    let mut config = StudyConfig::paper(1, 0);
+    config.race.duration = 0.6;
+    config.scenarios = vec![
+        Scenario {
+            name: "A".into(),
+            ego_alpha: config.opponent_alpha,
+            policy: Default::default(),
+        },
+        Scenario {
+            name: "B".into(),
+            ego_alpha: 0.05,
+            policy: Default::default(),
+        },
+    ];
+    let horizon = 6;
+    let apart = controller_factory(|r: &ControllerRequest<'_>| {
+        let game = RacingGame::new(r.config.track.clone(), r.initial, r.config.v_max, horizon);
+        let controller = GameController::new(game, r.car, r.alpha).map_err(ControllerError::new)?;
+        Ok(Box::new(controller) as Box<dyn CarController>)
+    });
+    let shared = GameControllers::new(horizon);
+    for (scenario, twins) in [(0, true), (1, false)] {
+        let a = run_one(&config, scenario, 0, &shared).unwrap();
+        let b = run_one(&config, scenario, 0, &apart).unwrap();
+        assert_eq!(a.states, b.states, "scenario {scenario}");
+        assert_eq!(a.inputs, b.inputs);
+        assert_eq!(a.solves, b.solves);
+        // One solve serves both cars exactly when they are twins: the
+        // same time for both, every period.
+        let same_time = a.outcome.solve_times_s.iter().all(|t| t[0] == t[1]);
+        assert_eq!(same_time, twins, "scenario {scenario}");
     }
 }

@@ -4,11 +4,11 @@
 use std::sync::{Arc, Mutex, PoisonError};
 
 use crate::sim::{CarController, ControllerError};
-use crate::study::{ControllerFactory, ControllerRequest, EgoPolicy, StudyConfig};
+use crate::study::{ControllerFactory, ControllerRequest, EgoPolicy, StudyConfig, make_each};
 use crate::track::TrackDescription;
 
 use super::game::{DEFAULT_HORIZON, RacingGame};
-use super::{AdaptiveController, AdaptiveSettings, ControllerTemplate};
+use super::{AdaptiveController, AdaptiveSettings, ControllerTemplate, twin_controllers};
 
 /// Makes a [`GameController`](super::GameController) per car and race: the car solves the racing
 /// game of horizon `horizon` on the study's track with both cars' top
@@ -121,5 +121,29 @@ impl ControllerFactory for GameControllers {
             return Ok(Box::new(adaptive));
         }
         Ok(Box::new(controller))
+    }
+
+    /// Two cars that believe the same `alpha` (neither an adaptive ego)
+    /// share one controller ([`twin_controllers`]): they would solve the
+    /// same game from the same start every period.
+    fn make_pair<'a>(
+        &self,
+        requests: [&ControllerRequest<'a>; 2],
+    ) -> Result<[Box<dyn CarController + 'a>; 2], (usize, ControllerError)> {
+        let adaptive = |r: &ControllerRequest<'_>| {
+            r.car == r.config.race.ego && r.scenario.policy == EgoPolicy::Adaptive
+        };
+        let [first, second] = requests;
+        if first.alpha.to_bits() != second.alpha.to_bits() || adaptive(first) || adaptive(second) {
+            return make_each(self, requests);
+        }
+        let template = self
+            .templates
+            .get(first.config, first, self.horizon)
+            .map_err(|e| (0, e))?;
+        let controller = template
+            .controller(0, first.alpha, &first.initial)
+            .map_err(|e| (0, ControllerError::new(e)))?;
+        Ok(twin_controllers(controller).map(|c| Box::new(c) as Box<dyn CarController + 'a>))
     }
 }

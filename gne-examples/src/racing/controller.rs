@@ -2,6 +2,8 @@
 //! with its own belief of `alpha`, warm started from its previous plan
 //! shifted by one stage, and applies the first input of its plan.
 
+use std::cell::RefCell;
+use std::rc::Rc;
 use std::time::Instant;
 
 use gne_core::game::{
@@ -136,11 +138,6 @@ impl GameController {
             d_next_d_alpha: d_next,
             degenerate: !derivative.degenerate.is_empty(),
         }))
-    }
-
-    /// This car's first input of primal plan `x`.
-    fn first_input(&self, x: &[f64]) -> Result<[f64; 2], GameError> {
-        first_input(self.exact.game(), x, self.car)
     }
 
     /// Solves the exact game, then the relaxed one; updates the plan.
@@ -309,14 +306,109 @@ impl CarController for GameController {
     ) -> Result<ControlStep, ControllerError> {
         let began = Instant::now();
         let outcome = self.replan(states).map_err(ControllerError::new)?;
-        let input = match self.plan.as_deref() {
-            Some(x) => self.first_input(x).map_err(ControllerError::new)?,
-            None => [0.0, 0.0],
-        };
         Ok(ControlStep {
-            input,
+            input: self.planned_input(self.car)?,
             outcome,
             solve_time_s: began.elapsed().as_secs_f64(),
+            opponent_alpha_estimate: None,
+        })
+    }
+}
+
+impl GameController {
+    /// Car `car`'s first input of the current plan, zero without one.
+    fn planned_input(&self, car: usize) -> Result<[f64; 2], ControllerError> {
+        match self.plan.as_deref() {
+            Some(x) => first_input(self.exact.game(), x, car).map_err(ControllerError::new),
+            None => Ok([0.0, 0.0]),
+        }
+    }
+}
+
+/// Both cars of a race driven by one [`GameController`], for two cars that
+/// believe the same `alpha`: each period they would solve the same game
+/// from the same start (their plans never differ), so one solve serves
+/// both. The first car to ask in a period solves; the other applies its
+/// own first input of the same plan. Each car's [`ControlStep`] is the one
+/// its own controller would return, with the shared solve's time as its
+/// `solve_time_s`.
+///
+/// ```
+/// use gne_examples::bicycle::initial_state;
+/// use gne_examples::racing::{twin_controllers, GameController, RacingGame};
+/// use gne_examples::sim::CarController;
+/// use gne_examples::track::Track;
+///
+/// let track = Track::straight();
+/// let init = [initial_state(&track, 1.0, 0.0, 1.5), initial_state(&track, 0.5, 0.1, 2.5)];
+/// let game = RacingGame::new(track, init, [2.85, 3.0], 6);
+/// let [mut a, mut b] = twin_controllers(GameController::new(game.clone(), 0, 1.0)?);
+/// let mut alone = GameController::new(game, 1, 1.0)?;
+/// let (_, twin) = (a.control(0, &init).unwrap(), b.control(0, &init).unwrap());
+/// assert_eq!(twin.input, alone.control(0, &init).unwrap().input);
+/// # Ok::<(), gne_core::game::GameError>(())
+/// ```
+pub fn twin_controllers(controller: GameController) -> [TwinController; 2] {
+    let shared = Rc::new(RefCell::new(SharedPlan {
+        controller,
+        last: None,
+    }));
+    [0, 1].map(|car| TwinController {
+        shared: Rc::clone(&shared),
+        car,
+    })
+}
+
+/// One car of a [`twin_controllers`] pair.
+pub struct TwinController {
+    shared: Rc<RefCell<SharedPlan>>,
+    car: usize,
+}
+
+/// The pair's controller and the last period it solved.
+struct SharedPlan {
+    controller: GameController,
+    last: Option<SharedSolve>,
+}
+
+/// What one period's solve gave both cars.
+#[derive(Clone, Copy)]
+struct SharedSolve {
+    period: usize,
+    states: JointState,
+    outcome: SolveOutcome,
+    solve_time_s: f64,
+}
+
+impl CarController for TwinController {
+    fn control(
+        &mut self,
+        period: usize,
+        states: &JointState,
+    ) -> Result<ControlStep, ControllerError> {
+        let mut shared = self.shared.borrow_mut();
+        let solve = match shared.last {
+            Some(s) if s.period == period && s.states == *states => s,
+            _ => {
+                let began = Instant::now();
+                let outcome = shared
+                    .controller
+                    .replan(states)
+                    .map_err(ControllerError::new)?;
+                let solve = SharedSolve {
+                    period,
+                    states: *states,
+                    outcome,
+                    solve_time_s: began.elapsed().as_secs_f64(),
+                };
+                shared.last = Some(solve);
+                solve
+            }
+        };
+        Ok(ControlStep {
+            input: shared.controller.planned_input(self.car)?,
+            outcome: solve.outcome,
+            solve_time_s: solve.solve_time_s,
             opponent_alpha_estimate: None,
         })
     }

@@ -11,5 +11,5 @@ pub mod sweep;
 
 pub use adaptive::{AdaptiveController, AdaptiveSettings};
 pub use closed_loop::GameControllers;
-pub use controller::{ControllerTemplate, GameController};
+pub use controller::{ControllerTemplate, GameController, TwinController, twin_controllers};
 pub use game::{RELAXED_PENALTY, RacingGame};

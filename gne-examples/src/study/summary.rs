@@ -120,7 +120,8 @@ pub struct StudySummary {
     /// Every later scenario compared with the first.
     #[serde(default)]
     pub versus_first: Vec<PairedComparison>,
-    /// Median solve time in ms over every controller call.
+    /// Median solve time in ms over every controller call (a solve that
+    /// two cars share counts for each, as if each had solved it).
     pub solve_ms_median: Option<f64>,
     /// 95th percentile of the solve time in ms.
     pub solve_ms_p95: Option<f64>,
