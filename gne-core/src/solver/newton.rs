@@ -870,18 +870,23 @@ impl Solver {
                 && settings
                     .jacobian_reuse_ratio
                     .is_some_and(|r| merit <= r * previous_merit);
-            residual = natural_residual(&w.bounds.lower, &w.bounds.upper, &w.z, &w.f);
+            // A point that meets the tolerance ends the solve: its Jacobian
+            // would never be used. (Tested after full steps only: a damped
+            // step rarely lands there, and the test is a pass over `z`.)
+            let converged = !jacobian_done
+                && !reuse
+                && step == 1.0
+                && natural_residual(&w.bounds.lower, &w.bounds.upper, &w.z, &w.f)
+                    <= settings.tolerance;
             if jacobian_done {
                 jacobian_age = 0;
-            } else if reuse || residual <= settings.tolerance {
-                // A point that meets the tolerance ends the solve: its
-                // Jacobian would never be used.
+            } else if reuse || converged {
                 jacobian_age += 1;
             } else {
                 refresh_jacobian(problem, ncp, w, counts, &mut merit);
                 jacobian_age = 0;
-                residual = natural_residual(&w.bounds.lower, &w.bounds.upper, &w.z, &w.f);
             }
+            residual = natural_residual(&w.bounds.lower, &w.bounds.upper, &w.z, &w.f);
             if jacobian_age == 0 {
                 // A reused Jacobian was judged when it was evaluated.
                 jacobian_ok = all_finite(&w.jac);
