@@ -49,7 +49,8 @@ pub const NONMONOTONE_MEMORY: usize = 15;
 ///
 /// Each controller compiles its game's two solvers, which costs about as
 /// much as two cold solves; a [`ControllerTemplate`] compiles them once for
-/// many controllers of the same game.
+/// many controllers of the same game. A clone carries the plan and the
+/// solvers' state along, and so controls exactly as the original would.
 #[derive(Clone)]
 pub struct GameController {
     car: usize,
