@@ -17,10 +17,11 @@ use super::{AdaptiveController, AdaptiveSettings, ControllerTemplate, twin_contr
 ///
 /// The game is compiled once per study configuration (track and speed
 /// limits) and each controller copied from that [`ControllerTemplate`]:
-/// compiling a controller's two solvers cost 5% of `gne study`'s
-/// instructions when each race compiled its own. A copy behaves exactly as
-/// a newly built controller, so the results do not depend on which
-/// worker ran which race.
+/// when each race compiled its own, that was about 2% of `gne study`'s
+/// instructions per race. A copy behaves exactly as a newly built
+/// controller, so the results do not depend on which worker ran which
+/// race. Two cars that believe the same `alpha` share one controller
+/// ([`ControllerFactory::make_pair`]).
 #[derive(Debug, Clone)]
 pub struct GameControllers {
     /// The game's horizon `N`.
@@ -134,7 +135,13 @@ impl ControllerFactory for GameControllers {
             r.car == r.config.race.ego && r.scenario.policy == EgoPolicy::Adaptive
         };
         let [first, second] = requests;
-        if first.alpha.to_bits() != second.alpha.to_bits() || adaptive(first) || adaptive(second) {
+        let twins = (first.car, second.car) == (0, 1)
+            && std::ptr::eq(first.config, second.config)
+            && first.initial == second.initial
+            && first.alpha.to_bits() == second.alpha.to_bits()
+            && !adaptive(first)
+            && !adaptive(second);
+        if !twins {
             return make_each(self, requests);
         }
         let template = self
