@@ -305,18 +305,27 @@ impl CarController for GameController {
         _period: usize,
         states: &JointState,
     ) -> Result<ControlStep, ControllerError> {
-        let began = Instant::now();
-        let outcome = self.replan(states).map_err(ControllerError::new)?;
+        let (outcome, solve_time_s) = self.timed_replan(states)?;
         Ok(ControlStep {
             input: self.planned_input(self.car)?,
             outcome,
-            solve_time_s: began.elapsed().as_secs_f64(),
+            solve_time_s,
             opponent_alpha_estimate: None,
         })
     }
 }
 
 impl GameController {
+    /// [`replan`](Self::replan), and the seconds it took.
+    fn timed_replan(
+        &mut self,
+        states: &JointState,
+    ) -> Result<(SolveOutcome, f64), ControllerError> {
+        let began = Instant::now();
+        let outcome = self.replan(states).map_err(ControllerError::new)?;
+        Ok((outcome, began.elapsed().as_secs_f64()))
+    }
+
     /// Car `car`'s first input of the current plan, zero without one.
     fn planned_input(&self, car: usize) -> Result<[f64; 2], ControllerError> {
         match self.plan.as_deref() {
@@ -391,16 +400,12 @@ impl CarController for TwinController {
         let solve = match shared.last {
             Some(s) if s.period == period && s.states == *states => s,
             _ => {
-                let began = Instant::now();
-                let outcome = shared
-                    .controller
-                    .replan(states)
-                    .map_err(ControllerError::new)?;
+                let (outcome, solve_time_s) = shared.controller.timed_replan(states)?;
                 let solve = SharedSolve {
                     period,
                     states: *states,
                     outcome,
-                    solve_time_s: began.elapsed().as_secs_f64(),
+                    solve_time_s,
                 };
                 shared.last = Some(solve);
                 solve
