@@ -308,6 +308,27 @@ impl ElementOutput {
         Err(NonFiniteElement { output })
     }
 
+    /// Stores a derivative in a parameter ([`crate::parameter`]): for each
+    /// of `outputs` outputs, `row(c, jacobian_row)` writes `d2 g_c / dx dp`
+    /// over `vars` variables and returns `d g_c / dp`, stored as the value.
+    /// No second derivatives.
+    pub(crate) fn store_parameter_derivative(
+        &mut self,
+        vars: usize,
+        outputs: usize,
+        mut row: impl FnMut(usize, &mut [f64]) -> f64,
+    ) -> Result<(), NonFiniteElement> {
+        self.vars = vars;
+        self.outputs = outputs;
+        self.set_hessian_vars(0, vars);
+        self.sparsity.clear();
+        self.found_nonlinear = 0;
+        for c in 0..outputs {
+            self.values[c] = row(c, &mut self.jacobian[c * vars..(c + 1) * vars]);
+        }
+        self.check_finite(DerivativeOrder::Gradient)
+    }
+
     /// Writes the values and (unless `order` is `Value`) the Jacobian rows of
     /// `r`, outputs over `N` dual variables followed by `L` linear variables
     /// with coefficients `a` at `linear`.

@@ -21,6 +21,7 @@ pub mod game;
 pub mod jet;
 pub mod kinks;
 pub mod mcp;
+pub mod parameter;
 pub mod solver;
 
 pub use num_dual;
