@@ -102,6 +102,30 @@ pub enum GameError {
         /// The solution's status.
         status: &'static str,
     },
+    /// No parameter of that name and entry can be differentiated in.
+    #[error(
+        "no differentiable parameter `{name}` with entry {index}: the game's `f64` and \
+         `[f64; n]` parameters are {known}"
+    )]
+    UnknownParameter {
+        /// The name given.
+        name: String,
+        /// The entry given.
+        index: usize,
+        /// The differentiable parameters with their valid entries.
+        known: String,
+    },
+    /// A derivative in a parameter cannot be formed exactly.
+    #[error(
+        "the derivative in parameter `{name}` cannot be formed exactly: {reason}; \
+         `Sensitivities::parameter` differentiates in any parameter by differences of `F`"
+    )]
+    ParameterNotDifferentiable {
+        /// The parameter.
+        name: String,
+        /// Where and why.
+        reason: String,
+    },
     /// The KKT system could not be built as an MCP.
     #[error("building the KKT system failed: {0}")]
     Mcp(#[from] McpError),

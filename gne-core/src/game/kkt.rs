@@ -26,7 +26,7 @@ use super::layout::NONE;
 
 use super::{
     ElementFailure, ElementKind, ElementSpec, Game, GameError, GameStructure, KktLayout,
-    SharedPenalty, SharedWeights,
+    ParameterEntry, ParameterRead, SharedPenalty, SharedWeights,
 };
 
 /// A Hessian slot left out of the pattern because the element's spec
@@ -756,6 +756,75 @@ impl<K: Clone> KktAssembly<K> {
         }
     }
 
+    /// `dF/dp` at `z` for one parameter entry into `df`, and the partial
+    /// derivatives of the players' costs into `dcost`: each element's
+    /// derivative in the parameter scattered as `assemble` scatters its
+    /// value and gradient (`F` is linear in them for fixed `z`).
+    fn parameter_derivative<G: Game<Key = K>>(
+        &mut self,
+        game: &G,
+        z: &[f64],
+        entry: ParameterEntry,
+        name: &str,
+        df: &mut [f64],
+        dcost: &mut [f64],
+    ) -> Result<(), GameError> {
+        for (zi, &zv) in z[self.layout.primal_range()].iter().enumerate() {
+            let v = self.layout.var_of_z(zi).expect("primal entry");
+            self.x_full[v] = zv;
+        }
+        df.fill(0.0);
+        dcost.fill(0.0);
+        for p in 0..self.plans.len() {
+            let plan = &self.plans[p];
+            let k = plan.vars.len();
+            for (b, &v) in plan.vars.iter().enumerate() {
+                self.x_local[b] = self.x_full[v];
+            }
+            let read = game
+                .eval_element_parameter(&plan.key, &self.x_local[..k], entry, &mut self.out)
+                .map_err(|e| GameError::NonFiniteElement {
+                    label: self.labels[plan.element].clone(),
+                    output: e.output,
+                })?;
+            let reason = match read {
+                ParameterRead::NotRead => continue,
+                ParameterRead::Read => {
+                    scatter_residual(plan, &self.out, z, &self.weights, self.num_shared, df);
+                    continue;
+                }
+                ParameterRead::Opaque => format!(
+                    "element `{}` passes it to a function, a cast or an expression whose \
+                     derivative the generated code does not follow",
+                    self.labels[plan.element]
+                ),
+                ParameterRead::Unsupported => {
+                    "the game provides no derivatives in parameters".to_owned()
+                }
+            };
+            return Err(GameError::ParameterNotDifferentiable {
+                name: name.to_owned(),
+                reason,
+            });
+        }
+        for term in &self.costs {
+            for (b, &v) in term.vars.iter().enumerate() {
+                self.x_local[b] = self.x_full[v];
+            }
+            let k = term.vars.len();
+            let read = game
+                .eval_element_parameter(&term.key, &self.x_local[..k], entry, &mut self.out)
+                .map_err(|e| GameError::NonFiniteElement {
+                    label: self.labels[term.element].clone(),
+                    output: e.output,
+                })?;
+            if read == ParameterRead::Read {
+                dcost[term.player] += self.out.value(0);
+            }
+        }
+        Ok(())
+    }
+
     /// Every player's directional derivative of its cost at `x` along `dx`.
     fn player_cost_directional<G: Game<Key = K>>(
         &mut self,
@@ -1270,6 +1339,26 @@ impl<'g, G: Game> KktSystem<'g, G> {
     pub(crate) fn full_primal_direction(&self, dz: &[f64]) -> Vec<f64> {
         assert_eq!(dz.len(), self.asm.layout.dim(), "dz length");
         self.scatter_primal(dz, vec![0.0; self.asm.x_full.len()])
+    }
+
+    /// `dF/dp` at `z` in one parameter entry (named `name` for messages),
+    /// and the partial derivatives of the players' costs in it.
+    ///
+    /// # Errors
+    /// [`GameError::ParameterNotDifferentiable`] where an element reads the
+    /// parameter opaquely or the game provides no parameter derivatives;
+    /// [`GameError::NonFiniteElement`].
+    pub(crate) fn parameter_derivative(
+        &mut self,
+        z: &[f64],
+        entry: ParameterEntry,
+        name: &str,
+    ) -> Result<(Vec<f64>, Vec<f64>), GameError> {
+        let mut df = vec![0.0; self.asm.layout.dim()];
+        let mut dcost = vec![0.0; self.asm.num_players];
+        self.asm
+            .parameter_derivative(self.game, z, entry, name, &mut df, &mut dcost)?;
+        Ok((df, dcost))
     }
 
     /// Every player's directional derivative of its cost at `x` along `dx`.

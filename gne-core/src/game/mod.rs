@@ -109,7 +109,8 @@ pub use feasibility::{Violation, constraint_violation};
 pub use kkt::KktSystem;
 pub use layout::{KktLayout, KktRow};
 pub use model::{
-    ElementKind, ElementSpec, Game, GameStructure, Holders, PlayerLayout, TypedGame, VariableBlock,
+    ElementKind, ElementSpec, Game, GameStructure, Holders, ParameterEntry, ParameterInfo,
+    ParameterRead, PlayerLayout, TypedGame, VariableBlock,
 };
 pub use penalty::SharedPenalty;
 pub use sensitivity::{Adjoint, ComponentState, Derivative, Sensitivities, SensitivitySettings};

@@ -319,6 +319,81 @@ pub trait Game {
         order: DerivativeOrder,
         out: &mut ElementOutput,
     ) -> Result<(), NonFiniteElement>;
+
+    /// The parameters the elements can be differentiated in
+    /// ([`Game::eval_element_parameter`]), for their current values. `game!`
+    /// lists every `f64` and `[f64; n]` parameter; the default, none.
+    fn parameters(&self) -> Vec<ParameterInfo> {
+        Vec::new()
+    }
+
+    /// The current value of a parameter entry; `None` if there is no such
+    /// entry. The default: none.
+    fn parameter_value(&self, entry: ParameterEntry) -> Option<f64> {
+        let _ = entry;
+        None
+    }
+
+    /// Sets a parameter entry; `false` (and nothing changed) if there is no
+    /// such entry. The default: none.
+    fn set_parameter_value(&mut self, entry: ParameterEntry, value: f64) -> bool {
+        let _ = (entry, value);
+        false
+    }
+
+    /// Differentiates element `key` at `x_local` in one parameter entry:
+    /// on [`ParameterRead::Read`], `out` holds `d g_c / dp` as output `c`'s
+    /// value and `d2 g_c / dx_j dp` as its Jacobian entry `(c, j)` (see
+    /// [`crate::parameter`]). The default: [`ParameterRead::Unsupported`].
+    ///
+    /// # Errors
+    /// [`NonFiniteElement`] when a derivative is not finite.
+    fn eval_element_parameter(
+        &self,
+        key: &Self::Key,
+        x_local: &[f64],
+        entry: ParameterEntry,
+        out: &mut ElementOutput,
+    ) -> Result<ParameterRead, NonFiniteElement> {
+        let _ = (key, x_local, entry, out);
+        Ok(ParameterRead::Unsupported)
+    }
+}
+
+/// One entry of a parameter the elements can be differentiated in: `field`
+/// indexes [`Game::parameters`], `index` the entry (`0` for a scalar).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct ParameterEntry {
+    /// Position in [`Game::parameters`].
+    pub field: usize,
+    /// The entry of an array parameter; `0` for a scalar.
+    pub index: usize,
+}
+
+/// A parameter of a game that its elements can be differentiated in.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ParameterInfo {
+    /// Its name (the field of the game).
+    pub name: &'static str,
+    /// Number of entries: `1` for a scalar, `n` for `[f64; n]`.
+    pub len: usize,
+    /// Whether a penalty weight of a `shared soft(..)` block reads it (that
+    /// dependence is not an element's, so it has no exact derivative).
+    pub penalty_weight: bool,
+}
+
+/// How an element depends on a parameter ([`Game::eval_element_parameter`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ParameterRead {
+    /// It does not read the parameter: its derivative is zero.
+    NotRead,
+    /// It reads the parameter; the output holds the derivatives.
+    Read,
+    /// It passes the parameter to a function, a cast or another expression
+    /// whose derivative the generated code cannot follow.
+    Opaque,
+    /// The game provides no derivatives in parameters.
+    Unsupported,
 }
 
 /// A game whose vectors read as typed values: its decision variables player

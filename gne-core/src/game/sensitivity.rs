@@ -34,7 +34,10 @@
 //! - a weight: exactly, from the Jacobian at the solution (`F` is linear
 //!   in the weights, and the Jacobian's `sigma` columns hold them, see
 //!   `weight_rhs`): no evaluation;
-//! - a parameter of the game: a central difference of `F` at the fixed
+//! - a declared parameter entry ([`Sensitivities::parameter_entry`]):
+//!   exactly, from the elements' derivatives in it
+//!   ([`Game::eval_element_parameter`], dual numbers as for the variables);
+//! - any parameter of the game ([`Sensitivities::parameter`]): a central difference of `F` at the fixed
 //!   solution (not of re-solves) with step
 //!   [`SensitivitySettings::parameter_step`] `* (1 + |p|)`, which for smooth
 //!   elements is exact to about `h^2`; a parameter that moves a bound (an
@@ -42,7 +45,7 @@
 //!   linear in `p`.
 
 use super::kkt::check_finite;
-use super::{Game, GameError, GameSolution, GameSolver, SharedWeights};
+use super::{Game, GameError, GameSolution, GameSolver, ParameterEntry, SharedWeights};
 use crate::mcp::Mcp;
 
 /// Tolerances of [`GameSolver::sensitivities`](super::GameSolver::sensitivities).
@@ -277,6 +280,45 @@ impl<G: Game> Sensitivities<'_, G> {
         self.forward(r, &dcost_partial)
     }
 
+    /// The derivative with respect to entry `index` (`0` for a scalar) of
+    /// the game's parameter `name`, with `dF/dp` from the elements' own
+    /// dual numbers ([`Game::eval_element_parameter`]): no differences of
+    /// `F`, so exact where [`Sensitivities::parameter`] is exact to
+    /// `O(h^2)`. Bounds that read the parameter (an initial state) are
+    /// differenced, which is exact for bounds affine in it.
+    ///
+    /// ```
+    /// use gne_core::game::{GameSolver, SensitivitySettings, SharedWeights, Start};
+    /// use gne_macros::game;
+    /// game! {
+    ///     struct Target {
+    ///         params { t: [f64; 2], w: f64 }
+    ///         player p { var x; minimize w * (x - t[1]) * (x - t[1]) + x * t[0]; }
+    ///     }
+    /// }
+    /// // 2 w (x - t1) + t0 = 0: x = t1 - t0 / (2 w), dx/dw = t0 / (2 w^2).
+    /// let mut solver = GameSolver::new(Target { t: [1.0, 3.0], w: 2.0 });
+    /// let weights = SharedWeights::normalized(solver.structure()?);
+    /// let eq = solver.solve(&weights, Start::Cold)?;
+    /// let mut sens = solver.sensitivities(&eq, &SensitivitySettings::default())?;
+    /// assert!((sens.parameter_entry("w", 0)?.dx[0] - 1.0 / 8.0).abs() < 1e-12);
+    /// assert!((sens.parameter_entry("t", 1)?.dx[0] - 1.0).abs() < 1e-12);
+    /// assert!(sens.parameter_entry("t", 2).is_err()); // no such entry
+    /// # Ok::<(), gne_core::game::GameError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`GameError::UnknownParameter`] for a name or entry the game does not
+    /// list in [`Game::parameters`];
+    /// [`GameError::ParameterNotDifferentiable`] where an element reads it
+    /// in a way the generated code cannot differentiate (a function call, a
+    /// cast) or a penalty weight reads it: then use
+    /// [`Sensitivities::parameter`]; element and solver errors.
+    pub fn parameter_entry(&mut self, name: &str, index: usize) -> Result<Derivative, GameError> {
+        let (r, dcost_partial) = self.parameter_entry_rhs(name, index)?;
+        self.forward(r, &dcost_partial)
+    }
+
     /// The adjoint of a scalar function `phi` of the solution with
     /// gradient `dphi_dz` (in the solution's layout): one transposed solve,
     /// after which [`Sensitivities::weight_gradient`] and
@@ -316,6 +358,21 @@ impl<G: Game> Sensitivities<'_, G> {
         set: impl Fn(&mut G, f64),
     ) -> Result<f64, GameError> {
         let (r, _) = self.parameter_rhs(value, &set)?;
+        Ok(dot(&adjoint.y, &r))
+    }
+
+    /// `d phi / dp` for a declared parameter entry (as in
+    /// [`Sensitivities::parameter_entry`]), from `phi`'s adjoint.
+    ///
+    /// # Errors
+    /// As [`Sensitivities::parameter_entry`].
+    pub fn parameter_entry_gradient(
+        &mut self,
+        adjoint: &Adjoint,
+        name: &str,
+        index: usize,
+    ) -> Result<f64, GameError> {
+        let (r, _) = self.parameter_entry_rhs(name, index)?;
         Ok(dot(&adjoint.y, &r))
     }
 
@@ -369,24 +426,11 @@ impl<G: Game> Sensitivities<'_, G> {
         set: &impl Fn(&mut G, f64),
     ) -> Result<(Vec<f64>, Vec<f64>), GameError> {
         let h = self.settings.parameter_step * (1.0 + value.abs());
-        let both = self
-            .evaluate_at(value + h, set)
-            .and_then(|plus| Ok((plus, self.evaluate_at(value - h, set)?)));
-        // Set back before any error is returned.
-        self.solver.update_params(|g| set(g, value))?;
-        let (plus, minus) = both?;
+        let (plus, minus) = self.evaluate_around(value, h, set, true)?;
         let d = |a: &[f64], b: &[f64], j: usize| (a[j] - b[j]) / (2.0 * h);
         let r = self.rhs(
             |j| d(&plus.f, &minus.f, j),
-            |j| match self.states[j] {
-                ComponentState::AtUpper => d(&plus.upper, &minus.upper, j),
-                ComponentState::Degenerate
-                    if (self.z[j] - plus.upper[j]).abs() < (self.z[j] - plus.lower[j]).abs() =>
-                {
-                    d(&plus.upper, &minus.upper, j)
-                }
-                _ => d(&plus.lower, &minus.lower, j),
-            },
+            |j| self.held_rate(j, &plus, &minus, h),
         );
         let dcost = (0..plus.costs.len())
             .map(|i| d(&plus.costs, &minus.costs, i))
@@ -394,19 +438,81 @@ impl<G: Game> Sensitivities<'_, G> {
         Ok((r, dcost))
     }
 
-    /// `F`, the bounds and the costs at the solution with the parameter at `v`.
-    fn evaluate_at(&mut self, v: f64, set: &impl Fn(&mut G, f64)) -> Result<Evaluated, GameError> {
+    /// `r` for a declared parameter entry, `dF/dp` from the elements' dual
+    /// numbers, and the partial derivatives of the costs (exact too).
+    fn parameter_entry_rhs(
+        &mut self,
+        name: &str,
+        index: usize,
+    ) -> Result<(Vec<f64>, Vec<f64>), GameError> {
+        let (entry, value) = resolve_parameter(self.solver.game(), name, index)?;
+        let z = &self.z;
+        let (df, dcost) = self.solver.with_compiled(&self.weights, |system, _| {
+            system.parameter_derivative(z, entry, name)
+        })?;
+        // Only bounds are differenced (exact for bounds affine in the parameter).
+        let h = self.settings.parameter_step * (1.0 + value.abs());
+        let set = |g: &mut G, v: f64| {
+            g.set_parameter_value(entry, v);
+        };
+        let (plus, minus) = self.evaluate_around(value, h, &set, false)?;
+        let r = self.rhs(|j| df[j], |j| self.held_rate(j, &plus, &minus, h));
+        Ok((r, dcost))
+    }
+
+    /// [`Self::evaluate_at`] at `value + h` and `value - h`, the parameter
+    /// set back to `value` before any error is returned.
+    fn evaluate_around(
+        &mut self,
+        value: f64,
+        h: f64,
+        set: &impl Fn(&mut G, f64),
+        with_values: bool,
+    ) -> Result<(Evaluated, Evaluated), GameError> {
+        let both = self
+            .evaluate_at(value + h, set, with_values)
+            .and_then(|plus| Ok((plus, self.evaluate_at(value - h, set, with_values)?)));
+        self.solver.update_params(|g| set(g, value))?;
+        both
+    }
+
+    /// How the bound that holds component `j` moves, by central difference.
+    fn held_rate(&self, j: usize, plus: &Evaluated, minus: &Evaluated, h: f64) -> f64 {
+        let d = |a: &[f64], b: &[f64]| (a[j] - b[j]) / (2.0 * h);
+        match self.states[j] {
+            ComponentState::AtUpper => d(&plus.upper, &minus.upper),
+            ComponentState::Degenerate
+                if (self.z[j] - plus.upper[j]).abs() < (self.z[j] - plus.lower[j]).abs() =>
+            {
+                d(&plus.upper, &minus.upper)
+            }
+            _ => d(&plus.lower, &minus.lower),
+        }
+    }
+
+    /// The bounds and (`with_values`) `F` and the costs at the solution
+    /// with the parameter at `v`.
+    fn evaluate_at(
+        &mut self,
+        v: f64,
+        set: &impl Fn(&mut G, f64),
+        with_values: bool,
+    ) -> Result<Evaluated, GameError> {
         self.solver.update_params(|g| set(g, v))?;
         let (z, x) = (&self.z, &self.x);
         self.solver.with_compiled(&self.weights, |system, _| {
-            let mut f = vec![0.0; system.dim()];
-            system.residual(z, &mut f);
-            check_finite("KKT residual with the parameter moved", &f, f.len())?;
+            let (mut f, mut costs) = (Vec::new(), Vec::new());
+            if with_values {
+                f = vec![0.0; system.dim()];
+                system.residual(z, &mut f);
+                check_finite("KKT residual with the parameter moved", &f, f.len())?;
+                costs = system.player_costs(x)?;
+            }
             Ok(Evaluated {
                 f,
                 lower: system.lower().to_vec(),
                 upper: system.upper().to_vec(),
-                costs: system.player_costs(x)?,
+                costs,
             })
         })
     }
@@ -445,6 +551,54 @@ impl<G: Game> Sensitivities<'_, G> {
     }
 }
 
+/// The entry `index` of the parameter `name` and its value.
+fn resolve_parameter<G: Game>(
+    game: &G,
+    name: &str,
+    index: usize,
+) -> Result<(ParameterEntry, f64), GameError> {
+    let params = game.parameters();
+    let unknown = || GameError::UnknownParameter {
+        name: name.to_owned(),
+        index,
+        known: if params.is_empty() {
+            "none".to_owned()
+        } else {
+            let list: Vec<String> = params
+                .iter()
+                .map(|p| match p.len {
+                    1 => format!("`{}` (index 0)", p.name),
+                    n => format!("`{}` (index 0..{n})", p.name),
+                })
+                .collect();
+            list.join(", ")
+        },
+    };
+    let field = params
+        .iter()
+        .position(|p| p.name == name)
+        .ok_or_else(unknown)?;
+    if index >= params[field].len {
+        return Err(unknown());
+    }
+    if params[field].penalty_weight {
+        return Err(GameError::ParameterNotDifferentiable {
+            name: name.to_owned(),
+            reason: "a penalty weight of a `shared soft(..)` block reads it".to_owned(),
+        });
+    }
+    let entry = ParameterEntry { field, index };
+    let value = game.parameter_value(entry).ok_or_else(unknown)?;
+    if !value.is_finite() {
+        return Err(GameError::NonFiniteInput {
+            what: "parameter value",
+            index,
+        });
+    }
+    Ok((entry, value))
+}
+
+/// The bounds, and optionally `F` and the costs, with a parameter moved.
 struct Evaluated {
     f: Vec<f64>,
     lower: Vec<f64>,
