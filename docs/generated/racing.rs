@@ -270,6 +270,87 @@ const _: () = {
             g0_v1,
         })
     }
+    /// The differentiable parameters as dual numbers over `K` element
+    /// variables and one parameter direction.
+    struct __GneParams<const K: usize> {
+        dt: ::gne_core::parameter::ParamScalar<K>,
+        beta_u: ::gne_core::parameter::ParamScalar<K>,
+        d_safe: ::gne_core::parameter::ParamScalar<K>,
+        v_max: [::gne_core::parameter::ParamScalar<K>; 2],
+        half_width: ::gne_core::parameter::ParamScalar<K>,
+        accel_limit: ::gne_core::parameter::ParamScalar<K>,
+        steer_limit: ::gne_core::parameter::ParamScalar<K>,
+    }
+    impl<const K: usize> __GneParams<K> {
+        /// The parameters of `__gne_game`, entry `__gne_seed` seeded
+        /// (an entry out of range seeds nothing).
+        fn new(
+            __gne_game: &RacingGame,
+            __gne_seed: ::gne_core::game::ParameterEntry,
+        ) -> Self {
+            let mut __gne_p = __GneParams {
+                dt: ::gne_core::parameter::ParamScalar::constant(__gne_game.dt),
+                beta_u: ::gne_core::parameter::ParamScalar::constant(__gne_game.beta_u),
+                d_safe: ::gne_core::parameter::ParamScalar::constant(__gne_game.d_safe),
+                v_max: __gne_game
+                    .v_max
+                    .map(::gne_core::parameter::ParamScalar::constant),
+                half_width: ::gne_core::parameter::ParamScalar::constant(
+                    __gne_game.half_width,
+                ),
+                accel_limit: ::gne_core::parameter::ParamScalar::constant(
+                    __gne_game.accel_limit,
+                ),
+                steer_limit: ::gne_core::parameter::ParamScalar::constant(
+                    __gne_game.steer_limit,
+                ),
+            };
+            match __gne_seed.field {
+                0usize if __gne_seed.index == 0 => {
+                    __gne_p.dt = ::gne_core::parameter::ParamScalar::seeded(
+                        __gne_game.dt,
+                    );
+                }
+                1usize if __gne_seed.index == 0 => {
+                    __gne_p.beta_u = ::gne_core::parameter::ParamScalar::seeded(
+                        __gne_game.beta_u,
+                    );
+                }
+                2usize if __gne_seed.index == 0 => {
+                    __gne_p.d_safe = ::gne_core::parameter::ParamScalar::seeded(
+                        __gne_game.d_safe,
+                    );
+                }
+                3usize => {
+                    if let ::core::option::Option::Some(__gne_x) = __gne_p
+                        .v_max
+                        .get_mut(__gne_seed.index)
+                    {
+                        *__gne_x = ::gne_core::parameter::ParamScalar::seeded(
+                            __gne_x.value(),
+                        );
+                    }
+                }
+                4usize if __gne_seed.index == 0 => {
+                    __gne_p.half_width = ::gne_core::parameter::ParamScalar::seeded(
+                        __gne_game.half_width,
+                    );
+                }
+                5usize if __gne_seed.index == 0 => {
+                    __gne_p.accel_limit = ::gne_core::parameter::ParamScalar::seeded(
+                        __gne_game.accel_limit,
+                    );
+                }
+                6usize if __gne_seed.index == 0 => {
+                    __gne_p.steer_limit = ::gne_core::parameter::ParamScalar::seeded(
+                        __gne_game.steer_limit,
+                    );
+                }
+                _ => {}
+            }
+            __gne_p
+        }
+    }
     /// `-x[horizon][2] + car[1 - i].x[horizon][2]`
     struct __ElemCarMinimize0<'a> {
         __gne_game: &'a RacingGame,
@@ -306,6 +387,23 @@ const _: () = {
             let __gne_s0: D = __gne_v[0usize];
             let __gne_s1: D = __gne_v[1usize];
             [(__gne_s0 * __gne_s0 + __gne_s1 * __gne_s1) * (__gne_game.beta_u / 2.0)]
+        }
+    }
+    impl __ElemCarMinimize1<'_> {
+        #[inline]
+        fn eval_param(
+            &self,
+            __gne_v: &[::gne_core::parameter::ParamDual<2usize>; 2usize],
+            __gne_p: &__GneParams<2usize>,
+        ) -> [::gne_core::parameter::ParamDual<2usize>; 1usize] {
+            use ::gne_core::num_dual::DualNum as _;
+            type D = ::gne_core::parameter::ParamDual<2usize>;
+            let __gne_game: &RacingGame = self.__gne_game;
+            let i: usize = self.i;
+            let k: usize = self.k;
+            let __gne_s0: D = __gne_v[0usize];
+            let __gne_s1: D = __gne_v[1usize];
+            [(__gne_s0 * __gne_s0 + __gne_s1 * __gne_s1) * (__gne_p.beta_u / 2.0)]
         }
     }
     /// `x[k + 1] == rk4_step(&track, &x[k], &u[k], dt)`
@@ -393,6 +491,28 @@ const _: () = {
             let __gne_s3: D = __gne_v[3usize];
             [
                 D::from(__gne_game.d_safe * __gne_game.d_safe)
+                    - ((__gne_s0 - __gne_s2) * (__gne_s0 - __gne_s2)
+                        + (__gne_s1 - __gne_s3) * (__gne_s1 - __gne_s3)),
+            ]
+        }
+    }
+    impl __ElemShared0<'_> {
+        #[inline]
+        fn eval_param(
+            &self,
+            __gne_v: &[::gne_core::parameter::ParamDual<4usize>; 4usize],
+            __gne_p: &__GneParams<4usize>,
+        ) -> [::gne_core::parameter::ParamDual<4usize>; 1usize] {
+            use ::gne_core::num_dual::DualNum as _;
+            type D = ::gne_core::parameter::ParamDual<4usize>;
+            let __gne_game: &RacingGame = self.__gne_game;
+            let k: usize = self.k;
+            let __gne_s0: D = __gne_v[0usize];
+            let __gne_s1: D = __gne_v[1usize];
+            let __gne_s2: D = __gne_v[2usize];
+            let __gne_s3: D = __gne_v[3usize];
+            [
+                D::from(__gne_p.d_safe * __gne_p.d_safe)
                     - ((__gne_s0 - __gne_s2) * (__gne_s0 - __gne_s2)
                         + (__gne_s1 - __gne_s3) * (__gne_s1 - __gne_s3)),
             ]
@@ -833,6 +953,152 @@ const _: () = {
                         order,
                         out,
                     )
+                }
+            }
+        }
+        fn parameters(&self) -> ::std::vec::Vec<::gne_core::game::ParameterInfo> {
+            ::std::vec![
+                ::gne_core::game::ParameterInfo { name : "dt", len : 1, penalty_weight :
+                false }, ::gne_core::game::ParameterInfo { name : "beta_u", len : 1,
+                penalty_weight : false }, ::gne_core::game::ParameterInfo { name :
+                "d_safe", len : 1, penalty_weight : false },
+                ::gne_core::game::ParameterInfo { name : "v_max", len : self.v_max.len(),
+                penalty_weight : false }, ::gne_core::game::ParameterInfo { name :
+                "half_width", len : 1, penalty_weight : false },
+                ::gne_core::game::ParameterInfo { name : "accel_limit", len : 1,
+                penalty_weight : false }, ::gne_core::game::ParameterInfo { name :
+                "steer_limit", len : 1, penalty_weight : false }
+            ]
+        }
+        fn parameter_value(
+            &self,
+            entry: ::gne_core::game::ParameterEntry,
+        ) -> ::core::option::Option<f64> {
+            match entry.field {
+                0usize if entry.index == 0 => ::core::option::Option::Some(self.dt),
+                1usize if entry.index == 0 => ::core::option::Option::Some(self.beta_u),
+                2usize if entry.index == 0 => ::core::option::Option::Some(self.d_safe),
+                3usize => self.v_max.get(entry.index).copied(),
+                4usize if entry.index == 0 => {
+                    ::core::option::Option::Some(self.half_width)
+                }
+                5usize if entry.index == 0 => {
+                    ::core::option::Option::Some(self.accel_limit)
+                }
+                6usize if entry.index == 0 => {
+                    ::core::option::Option::Some(self.steer_limit)
+                }
+                _ => ::core::option::Option::None,
+            }
+        }
+        fn set_parameter_value(
+            &mut self,
+            entry: ::gne_core::game::ParameterEntry,
+            value: f64,
+        ) -> bool {
+            match entry.field {
+                0usize if entry.index == 0 => {
+                    self.dt = value;
+                    true
+                }
+                1usize if entry.index == 0 => {
+                    self.beta_u = value;
+                    true
+                }
+                2usize if entry.index == 0 => {
+                    self.d_safe = value;
+                    true
+                }
+                3usize => {
+                    match self.v_max.get_mut(entry.index) {
+                        ::core::option::Option::Some(__gne_x) => {
+                            *__gne_x = value;
+                            true
+                        }
+                        ::core::option::Option::None => false,
+                    }
+                }
+                4usize if entry.index == 0 => {
+                    self.half_width = value;
+                    true
+                }
+                5usize if entry.index == 0 => {
+                    self.accel_limit = value;
+                    true
+                }
+                6usize if entry.index == 0 => {
+                    self.steer_limit = value;
+                    true
+                }
+                _ => false,
+            }
+        }
+        fn eval_element_parameter(
+            &self,
+            key: &RacingGameKey,
+            x_local: &[f64],
+            entry: ::gne_core::game::ParameterEntry,
+            out: &mut ::gne_core::element::ElementOutput,
+        ) -> ::core::result::Result<
+            ::gne_core::game::ParameterRead,
+            ::gne_core::element::NonFiniteElement,
+        > {
+            match *key {
+                RacingGameKey::CarMinimize0 { i } => {
+                    ::core::result::Result::Ok(::gne_core::game::ParameterRead::NotRead)
+                }
+                RacingGameKey::CarMinimize1 { i, k } => {
+                    if [1usize].contains(&entry.field) {
+                        let __gne_e = __ElemCarMinimize1 {
+                            __gne_game: self,
+                            i,
+                            k,
+                        };
+                        let __gne_p = __GneParams::<2usize>::new(self, entry);
+                        ::gne_core::parameter::evaluate_parameter::<
+                            2usize,
+                            1usize,
+                        >(
+                            &x_local[..2usize],
+                            x_local.len(),
+                            |__gne_v| __gne_e.eval_param(__gne_v, &__gne_p),
+                            out,
+                        )?;
+                        return ::core::result::Result::Ok(
+                            ::gne_core::game::ParameterRead::Read,
+                        );
+                    }
+                    ::core::result::Result::Ok(::gne_core::game::ParameterRead::NotRead)
+                }
+                RacingGameKey::CarSubjectTo0 { i, k } => {
+                    if [0usize].contains(&entry.field) {
+                        return ::core::result::Result::Ok(
+                            ::gne_core::game::ParameterRead::Opaque,
+                        );
+                    }
+                    ::core::result::Result::Ok(::gne_core::game::ParameterRead::NotRead)
+                }
+                RacingGameKey::Shared0 { k } => {
+                    if [2usize].contains(&entry.field) {
+                        let __gne_e = __ElemShared0 {
+                            __gne_game: self,
+                            k,
+                        };
+                        let __gne_p = __GneParams::<4usize>::new(self, entry);
+                        ::gne_core::parameter::evaluate_parameter::<
+                            4usize,
+                            1usize,
+                        >(
+                            &x_local[..4usize],
+                            x_local.len(),
+                            |__gne_v| __gne_e.eval_param(__gne_v, &__gne_p),
+                            out,
+                        )?;
+                        return ::core::result::Result::Ok(
+                            ::gne_core::game::ParameterRead::Read,
+                        );
+                    }
+                    ::core::result::Result::Ok(::gne_core::game::ParameterRead::NotRead)
                 }
             }
         }

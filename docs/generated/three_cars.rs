@@ -304,6 +304,44 @@ const _: () = {
             g2_v1,
         })
     }
+    /// The differentiable parameters as dual numbers over `K` element
+    /// variables and one parameter direction.
+    struct __GneParams<const K: usize> {
+        x0: [::gne_core::parameter::ParamScalar<K>; 3],
+        dt: ::gne_core::parameter::ParamScalar<K>,
+    }
+    impl<const K: usize> __GneParams<K> {
+        /// The parameters of `__gne_game`, entry `__gne_seed` seeded
+        /// (an entry out of range seeds nothing).
+        fn new(
+            __gne_game: &ThreeCars,
+            __gne_seed: ::gne_core::game::ParameterEntry,
+        ) -> Self {
+            let mut __gne_p = __GneParams {
+                x0: __gne_game.x0.map(::gne_core::parameter::ParamScalar::constant),
+                dt: ::gne_core::parameter::ParamScalar::constant(__gne_game.dt),
+            };
+            match __gne_seed.field {
+                0usize => {
+                    if let ::core::option::Option::Some(__gne_x) = __gne_p
+                        .x0
+                        .get_mut(__gne_seed.index)
+                    {
+                        *__gne_x = ::gne_core::parameter::ParamScalar::seeded(
+                            __gne_x.value(),
+                        );
+                    }
+                }
+                1usize if __gne_seed.index == 0 => {
+                    __gne_p.dt = ::gne_core::parameter::ParamScalar::seeded(
+                        __gne_game.dt,
+                    );
+                }
+                _ => {}
+            }
+            __gne_p
+        }
+    }
     /// `-x + car2.x + v * v / 2.0`
     struct __ElemCar1Minimize0<'a> {
         __gne_game: &'a ThreeCars,
@@ -342,6 +380,20 @@ const _: () = {
                     if __gne_c == __gne_j { 1.0 } else { 0.0 }
                 })
             })
+        }
+    }
+    impl __ElemCar1SubjectTo0<'_> {
+        #[inline]
+        fn eval_param(
+            &self,
+            __gne_v: &[::gne_core::parameter::ParamDual<1usize>; 1usize],
+            __gne_p: &__GneParams<1usize>,
+        ) -> [::gne_core::parameter::ParamDual<1usize>; 1usize] {
+            use ::gne_core::num_dual::DualNum as _;
+            type D = ::gne_core::parameter::ParamDual<1usize>;
+            let __gne_game: &ThreeCars = self.__gne_game;
+            let __gne_s1: D = __gne_v[0usize];
+            [-(__gne_s1 * __gne_p.dt + __gne_p.x0[0])]
         }
     }
     /// `-x + car1.x + v * v / 2.0`
@@ -384,6 +436,20 @@ const _: () = {
             })
         }
     }
+    impl __ElemCar2SubjectTo0<'_> {
+        #[inline]
+        fn eval_param(
+            &self,
+            __gne_v: &[::gne_core::parameter::ParamDual<1usize>; 1usize],
+            __gne_p: &__GneParams<1usize>,
+        ) -> [::gne_core::parameter::ParamDual<1usize>; 1usize] {
+            use ::gne_core::num_dual::DualNum as _;
+            type D = ::gne_core::parameter::ParamDual<1usize>;
+            let __gne_game: &ThreeCars = self.__gne_game;
+            let __gne_s1: D = __gne_v[0usize];
+            [-(__gne_s1 * __gne_p.dt + __gne_p.x0[1])]
+        }
+    }
     /// `-car1.x + car2.x + v * v / 2.0`
     struct __ElemCar3Minimize0<'a> {
         __gne_game: &'a ThreeCars,
@@ -422,6 +488,20 @@ const _: () = {
                     if __gne_c == __gne_j { 1.0 } else { 0.0 }
                 })
             })
+        }
+    }
+    impl __ElemCar3SubjectTo0<'_> {
+        #[inline]
+        fn eval_param(
+            &self,
+            __gne_v: &[::gne_core::parameter::ParamDual<1usize>; 1usize],
+            __gne_p: &__GneParams<1usize>,
+        ) -> [::gne_core::parameter::ParamDual<1usize>; 1usize] {
+            use ::gne_core::num_dual::DualNum as _;
+            type D = ::gne_core::parameter::ParamDual<1usize>;
+            let __gne_game: &ThreeCars = self.__gne_game;
+            let __gne_s1: D = __gne_v[0usize];
+            [-(__gne_s1 * __gne_p.dt + __gne_p.x0[2])]
         }
     }
     /// `car2.x <= car3.x`
@@ -716,6 +796,133 @@ const _: () = {
                         order,
                         out,
                     )
+                }
+            }
+        }
+        fn parameters(&self) -> ::std::vec::Vec<::gne_core::game::ParameterInfo> {
+            ::std::vec![
+                ::gne_core::game::ParameterInfo { name : "x0", len : self.x0.len(),
+                penalty_weight : false }, ::gne_core::game::ParameterInfo { name : "dt",
+                len : 1, penalty_weight : false }
+            ]
+        }
+        fn parameter_value(
+            &self,
+            entry: ::gne_core::game::ParameterEntry,
+        ) -> ::core::option::Option<f64> {
+            match entry.field {
+                0usize => self.x0.get(entry.index).copied(),
+                1usize if entry.index == 0 => ::core::option::Option::Some(self.dt),
+                _ => ::core::option::Option::None,
+            }
+        }
+        fn set_parameter_value(
+            &mut self,
+            entry: ::gne_core::game::ParameterEntry,
+            value: f64,
+        ) -> bool {
+            match entry.field {
+                0usize => {
+                    match self.x0.get_mut(entry.index) {
+                        ::core::option::Option::Some(__gne_x) => {
+                            *__gne_x = value;
+                            true
+                        }
+                        ::core::option::Option::None => false,
+                    }
+                }
+                1usize if entry.index == 0 => {
+                    self.dt = value;
+                    true
+                }
+                _ => false,
+            }
+        }
+        fn eval_element_parameter(
+            &self,
+            key: &ThreeCarsKey,
+            x_local: &[f64],
+            entry: ::gne_core::game::ParameterEntry,
+            out: &mut ::gne_core::element::ElementOutput,
+        ) -> ::core::result::Result<
+            ::gne_core::game::ParameterRead,
+            ::gne_core::element::NonFiniteElement,
+        > {
+            match *key {
+                ThreeCarsKey::Car1Minimize0 => {
+                    ::core::result::Result::Ok(::gne_core::game::ParameterRead::NotRead)
+                }
+                ThreeCarsKey::Car1SubjectTo0 => {
+                    if [0usize, 1usize].contains(&entry.field) {
+                        let __gne_e = __ElemCar1SubjectTo0 {
+                            __gne_game: self,
+                        };
+                        let __gne_p = __GneParams::<1usize>::new(self, entry);
+                        ::gne_core::parameter::evaluate_parameter::<
+                            1usize,
+                            1usize,
+                        >(
+                            &x_local[..1usize],
+                            x_local.len(),
+                            |__gne_v| __gne_e.eval_param(__gne_v, &__gne_p),
+                            out,
+                        )?;
+                        return ::core::result::Result::Ok(
+                            ::gne_core::game::ParameterRead::Read,
+                        );
+                    }
+                    ::core::result::Result::Ok(::gne_core::game::ParameterRead::NotRead)
+                }
+                ThreeCarsKey::Car2Minimize0 => {
+                    ::core::result::Result::Ok(::gne_core::game::ParameterRead::NotRead)
+                }
+                ThreeCarsKey::Car2SubjectTo0 => {
+                    if [0usize, 1usize].contains(&entry.field) {
+                        let __gne_e = __ElemCar2SubjectTo0 {
+                            __gne_game: self,
+                        };
+                        let __gne_p = __GneParams::<1usize>::new(self, entry);
+                        ::gne_core::parameter::evaluate_parameter::<
+                            1usize,
+                            1usize,
+                        >(
+                            &x_local[..1usize],
+                            x_local.len(),
+                            |__gne_v| __gne_e.eval_param(__gne_v, &__gne_p),
+                            out,
+                        )?;
+                        return ::core::result::Result::Ok(
+                            ::gne_core::game::ParameterRead::Read,
+                        );
+                    }
+                    ::core::result::Result::Ok(::gne_core::game::ParameterRead::NotRead)
+                }
+                ThreeCarsKey::Car3Minimize0 => {
+                    ::core::result::Result::Ok(::gne_core::game::ParameterRead::NotRead)
+                }
+                ThreeCarsKey::Car3SubjectTo0 => {
+                    if [0usize, 1usize].contains(&entry.field) {
+                        let __gne_e = __ElemCar3SubjectTo0 {
+                            __gne_game: self,
+                        };
+                        let __gne_p = __GneParams::<1usize>::new(self, entry);
+                        ::gne_core::parameter::evaluate_parameter::<
+                            1usize,
+                            1usize,
+                        >(
+                            &x_local[..1usize],
+                            x_local.len(),
+                            |__gne_v| __gne_e.eval_param(__gne_v, &__gne_p),
+                            out,
+                        )?;
+                        return ::core::result::Result::Ok(
+                            ::gne_core::game::ParameterRead::Read,
+                        );
+                    }
+                    ::core::result::Result::Ok(::gne_core::game::ParameterRead::NotRead)
+                }
+                ThreeCarsKey::Shared0 => {
+                    ::core::result::Result::Ok(::gne_core::game::ParameterRead::NotRead)
                 }
             }
         }

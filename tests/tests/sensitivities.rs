@@ -4,7 +4,8 @@
 //! weight and in an initial-state component).
 
 use gne_core::game::{
-    Game, GameSolution, GameSolver, GameSolverSettings, SensitivitySettings, SharedWeights, Start,
+    Game, GameSolution, GameSolver, GameSolverSettings, ParameterEntry, SensitivitySettings,
+    SharedWeights, Start,
 };
 use gne_examples::games::harker::Harker;
 use gne_examples::games::three_cars::ThreeCars;
@@ -53,6 +54,72 @@ fn three_cars_dx2_dalpha_is_the_closed_form() {
         // Weights scale together: only ratios matter, so sum_i A_i dx/dA_i = 0.
         let all: f64 = (0..3).map(|p| weights.weight(p, 0) * grads[p]).sum();
         assert!(all.abs() < 1e-10, "{all}");
+    }
+}
+
+/// The three-car game's derivatives in its declared parameters, from the
+/// elements' dual numbers, against the closed form for any `x0`, `dt`:
+/// `v2 = dt (1 - sigma)`, `v3 = alpha sigma dt` and the shared constraint
+/// active give `sigma = (x0_2 - x0_3 + dt^2) / (dt^2 (1 + alpha))`, so
+/// `x2 = x0_2 + dt^2 - (x0_2 - x0_3 + dt^2) / (1 + alpha)` and
+/// `x1 = x0_1 + dt^2`.
+#[test]
+fn three_cars_parameter_derivatives_are_the_closed_form() {
+    let game = ThreeCars {
+        x0: [0.1, 0.5, 0.75],
+        dt: 0.9,
+    };
+    let (x0, dt) = (game.x0, game.dt);
+    let mut solver = GameSolver::new(game);
+    for alpha in [0.5, 1.0, 3.0] {
+        let weights =
+            SharedWeights::per_player(solver.structure().unwrap(), &[1.0, 1.0, alpha]).unwrap();
+        let eq = solver.solve(&weights, Start::Cold).unwrap();
+        let mut sens = solver
+            .sensitivities(&eq, &SensitivitySettings::default())
+            .unwrap();
+        let a = 1.0 + alpha;
+        // x = [x1, v1, x2, v2, x3, v3]
+        for (name, index, dx1, dx2) in [
+            ("x0", 0, 1.0, 0.0),
+            ("x0", 1, 0.0, 1.0 - 1.0 / a),
+            ("x0", 2, 0.0, 1.0 / a),
+            ("dt", 0, 2.0 * dt, 2.0 * dt - 2.0 * dt / a),
+        ] {
+            let d = sens.parameter_entry(name, index).unwrap();
+            assert!(d.degenerate.is_empty());
+            assert!(
+                (d.dx[0] - dx1).abs() < 1e-10 && (d.dx[2] - dx2).abs() < 1e-10,
+                "alpha {alpha}, {name}[{index}]: {:?} vs ({dx1}, {dx2})",
+                d.dx
+            );
+            // Cars 2 and 3 stay together.
+            assert!((d.dx[4] - dx2).abs() < 1e-10);
+            // The differences of F agree to their O(h^2).
+            let value = if name == "x0" { x0[index] } else { dt };
+            let fd = sens
+                .parameter(value, |g, v| match name {
+                    "x0" => g.x0[index] = v,
+                    _ => g.dt = v,
+                })
+                .unwrap();
+            for j in 0..d.dx.len() {
+                assert!(
+                    (d.dx[j] - fd.dx[j]).abs() < 1e-7,
+                    "{:?} vs {:?}",
+                    d.dx,
+                    fd.dx
+                );
+            }
+            for p in 0..3 {
+                assert!(
+                    (d.dcost[p] - fd.dcost[p]).abs() < 1e-7,
+                    "{:?} vs {:?}",
+                    d.dcost,
+                    fd.dcost
+                );
+            }
+        }
     }
 }
 
@@ -117,6 +184,16 @@ fn central_difference(
         .collect()
 }
 
+/// The position of a declared parameter in `Game::parameters`.
+fn field<G: Game>(solver: &GameSolver<G>, name: &str) -> usize {
+    solver
+        .game()
+        .parameters()
+        .iter()
+        .position(|p| p.name == name)
+        .expect("declared")
+}
+
 fn racing(track: Track) -> (GameSolver<RacingGame>, Vec<f64>) {
     let init = qualitative_initial_states(&track);
     let mut solver = tight(RacingGame::new(track, init, [2.85, 3.0], 10));
@@ -144,8 +221,54 @@ fn check_racing(track: Track, alpha: f64) {
         );
         let a = sens.weight(1).unwrap();
         let i = sens.parameter(v0, |g, v| g.init[1][2] = v).unwrap();
+        // `dt` reaches `rk4_step`, a function: no exact derivative there.
+        let err = sens.parameter_entry("dt", 0).unwrap_err().to_string();
+        assert!(
+            err.contains("car[0].subject_to[0]") && err.contains("`dt`"),
+            "{err}"
+        );
         (a, i)
     };
+    // Declared parameters read in arithmetic (the input weight in the costs,
+    // the safety distance in the shared constraints), exactly.
+    for name in ["beta_u", "d_safe"] {
+        let exact = solver
+            .sensitivities(&eq, &SensitivitySettings::default())
+            .unwrap()
+            .parameter_entry(name, 0)
+            .unwrap();
+        let value = solver
+            .game()
+            .parameter_value(ParameterEntry {
+                field: field(&solver, name),
+                index: 0,
+            })
+            .unwrap();
+        let set = |s: &mut GameSolver<RacingGame>, v: f64| {
+            let f = field(s, name);
+            s.update_params(|g| {
+                g.set_parameter_value(ParameterEntry { field: f, index: 0 }, v);
+            })
+            .unwrap();
+            SharedWeights::per_player(s.structure().unwrap(), &[1.0, alpha]).unwrap()
+        };
+        let scale = exact.dx.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let best = [1e-2, 1e-3, 1e-4, 1e-5]
+            .iter()
+            .map(|&h| {
+                let fd = central_difference(&mut solver, &eq, &set, value, h * (1.0 + value));
+                let err = fd
+                    .iter()
+                    .zip(&exact.dx)
+                    .fold(0.0f64, |m, (a, e)| m.max((a - e).abs()));
+                err / scale.max(1e-3)
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            best < 1e-6,
+            "dx/d{name}: best relative error {best:e} (scale {scale:e})"
+        );
+    }
     let weights_alpha = |s: &mut GameSolver<RacingGame>, a: f64| {
         SharedWeights::per_player(s.structure().unwrap(), &[1.0, a]).unwrap()
     };
@@ -323,6 +446,214 @@ mod exact_parameters {
         }
     }
 
+    /// The macro's own derivative in `t` (`parameter_entry`) against the
+    /// fixed-variable form, where the elements' duals differentiate in `t`
+    /// as a variable: two exact routes, so they agree to rounding.
+    #[test]
+    fn the_declared_parameter_derivative_equals_the_fixed_variable_form() {
+        let settings = SensitivitySettings::default();
+        let mut a = GameSolver::new(Pulled { t: 0.8 });
+        let w = SharedWeights::per_player(a.structure().unwrap(), &[1.0, 2.0]).unwrap();
+        let eq = a.solve(&w, Start::Cold).unwrap();
+        assert!(eq.is_solved() && eq.sigma[0] > 1e-3, "{:?}", eq.sigma);
+        let mut sens = a.sensitivities(&eq, &settings).unwrap();
+        let da = sens.parameter_entry("t", 0).unwrap();
+        // The adjoint form gives the same number for phi = x.
+        let mut g = vec![0.0; da.dz.len()];
+        g[eq.layout().z_of_var(0).unwrap()] = 1.0;
+        let adjoint = sens.adjoint(&g).unwrap();
+        let dphi = sens.parameter_entry_gradient(&adjoint, "t", 0).unwrap();
+        assert!((dphi - da.dx[0]).abs() < 1e-12, "{dphi} vs {}", da.dx[0]);
+
+        let mut b = GameSolver::new(PulledFixed { t0: 0.8 });
+        let eq_b = b.solve(&w, Start::Cold).unwrap();
+        let db = b
+            .sensitivities(&eq_b, &settings)
+            .unwrap()
+            .parameter(0.8, |g, v| g.t0 = v)
+            .unwrap();
+        for (ia, ib) in [(0, 0), (1, 2)] {
+            assert!(
+                (da.dx[ia] - db.dx[ib]).abs() < 1e-10,
+                "{:?} vs {:?}",
+                da.dx,
+                db.dx
+            );
+        }
+        for p in 0..2 {
+            assert!(
+                (da.dcost[p] - db.dcost[p]).abs() < 1e-10,
+                "{:?} vs {:?}",
+                da.dcost,
+                db.dcost
+            );
+        }
+    }
+
+    game! {
+        /// Parameters under every function a parameter may meet in a
+        /// differentiated element: the methods of `ParamScalar`, a kink,
+        /// integer arithmetic, an array entry; and under a user's function.
+        struct Curvy {
+            params { t: f64, c: [f64; 2], n: usize }
+            player p {
+                var x;
+                minimize (x - t.sqrt()) * (x - t.sqrt()) + x * c[1].exp() * t.powi(2)
+                    + max(x, t * 0.5) * c[0] + x * x * (n as f64) * t.ln().abs();
+                subject_to { x >= c[0] * t.sin() - 2.0; }
+            }
+            player q {
+                var y;
+                minimize (y - c[0]) * (y - c[0]) / (1.0 + t) + y * p.x * t.tanh();
+                subject_to { y <= 3.0 * c[1].cos().recip() + t.atan(); }
+            }
+        }
+    }
+
+    fn scaled<D: gne_core::num_dual::DualNum<Primitive = f64> + Copy>(x: D, s: f64) -> D {
+        x * s
+    }
+
+    game! {
+        /// `s` reaches a user's function in one term; `r` only arithmetic.
+        struct Opaque {
+            params { s: f64, r: f64 }
+            player p { var x; minimize scaled(x, s) * x + (x - r) * (x - r); }
+        }
+    }
+
+    game! {
+        /// `w` weighs a soft shared constraint; `b` is its bound.
+        struct Soft {
+            params { w: f64, b: f64 }
+            player p { var x; minimize (x - 2.0) * (x - 2.0); }
+            player q { var y; minimize (y - 2.0) * (y - 2.0); }
+            shared soft(quadratic = w) { p.x + q.y <= b; }
+        }
+    }
+
+    /// Every entry of `Curvy`'s parameters: the exact derivative against
+    /// central differences of tight re-solves (the truth) and against the
+    /// differences of `F` (`parameter`).
+    #[test]
+    fn parameters_under_functions_kinks_and_arrays_match_re_solves() {
+        use gne_core::game::{Game, GameSolverSettings, ParameterEntry};
+        let mut settings = GameSolverSettings::default();
+        settings.solver.tolerance = 1e-13;
+        let game = Curvy {
+            t: 1.7,
+            c: [0.6, -0.4],
+            n: 2,
+        };
+        let mut solver = GameSolver::with_settings(game, settings);
+        let w = SharedWeights::normalized(solver.structure().unwrap());
+        let eq = solver.solve(&w, Start::Cold).unwrap();
+        assert!(eq.is_solved());
+        let infos = solver.game().parameters();
+        let names: Vec<_> = infos.iter().map(|p| (p.name, p.len)).collect();
+        assert_eq!(
+            names,
+            [("t", 1), ("c", 2)],
+            "an integer parameter is not differentiable"
+        );
+        for (field, name, index) in [(0, "t", 0), (1, "c", 0), (1, "c", 1)] {
+            let entry = ParameterEntry { field, index };
+            let value = solver.game().parameter_value(entry).unwrap();
+            let exact = solver
+                .sensitivities(&eq, &SensitivitySettings::default())
+                .unwrap()
+                .parameter_entry(name, index)
+                .unwrap();
+            assert!(exact.degenerate.is_empty());
+            assert!(
+                exact.dx.iter().any(|v| v.abs() > 1e-2),
+                "{name}[{index}]: {:?}",
+                exact.dx
+            );
+            let fd_f = solver
+                .sensitivities(&eq, &SensitivitySettings::default())
+                .unwrap()
+                .parameter(value, |g, v| {
+                    g.set_parameter_value(entry, v);
+                })
+                .unwrap();
+            let h = 1e-4;
+            let mut at = |v: f64| {
+                solver
+                    .update_params(|g| {
+                        g.set_parameter_value(entry, v);
+                    })
+                    .unwrap();
+                let s = solver.solve(&w, Start::Full(&eq.report.z)).unwrap();
+                assert!(s.is_solved());
+                s
+            };
+            let (plus, minus) = (at(value + h), at(value - h));
+            at(value);
+            for j in 0..2 {
+                let fd = (plus.x[j] - minus.x[j]) / (2.0 * h);
+                assert!(
+                    (exact.dx[j] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                    "{name}[{index}] x{j}: {} vs {fd}",
+                    exact.dx[j]
+                );
+                assert!(
+                    (exact.dx[j] - fd_f.dx[j]).abs() < 1e-7,
+                    "{name}[{index}] x{j}: {} vs {}",
+                    exact.dx[j],
+                    fd_f.dx[j]
+                );
+                let fd_cost = (plus.costs[j] - minus.costs[j]) / (2.0 * h);
+                assert!(
+                    (exact.dcost[j] - fd_cost).abs() < 1e-6 * (1.0 + fd_cost.abs()),
+                    "{name}[{index}] J{j}: {} vs {fd_cost}",
+                    exact.dcost[j]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn parameters_the_elements_cannot_follow_are_refused_with_the_reason() {
+        use gne_core::game::GameError;
+        let mut solver = GameSolver::new(Opaque { s: 0.5, r: 1.0 });
+        let w = SharedWeights::normalized(solver.structure().unwrap());
+        let eq = solver.solve(&w, Start::Cold).unwrap();
+        let mut sens = solver
+            .sensitivities(&eq, &SensitivitySettings::default())
+            .unwrap();
+        // x = r / (1 + s): dx/dr = 1 / 1.5.
+        assert!((sens.parameter_entry("r", 0).unwrap().dx[0] - 1.0 / 1.5).abs() < 1e-12);
+        let err = sens.parameter_entry("s", 0).unwrap_err();
+        assert!(
+            matches!(err, GameError::ParameterNotDifferentiable { .. }),
+            "{err:?}"
+        );
+        assert!(err.to_string().contains("p.minimize[0]"), "{err}");
+        // The differences of F still work: dx/ds = -r / (1 + s)^2.
+        let d = sens.parameter(0.5, |g, v| g.s = v).unwrap();
+        assert!((d.dx[0] + 1.0 / 2.25).abs() < 1e-8, "{}", d.dx[0]);
+        let err = sens.parameter_entry("q", 0).unwrap_err();
+        assert!(matches!(err, GameError::UnknownParameter { .. }), "{err:?}");
+        assert!(
+            err.to_string().contains("`s` (index 0), `r` (index 0)"),
+            "{err}"
+        );
+
+        let mut solver = GameSolver::new(Soft { w: 10.0, b: 1.0 });
+        let w = SharedWeights::normalized(solver.structure().unwrap());
+        let eq = solver.solve(&w, Start::Cold).unwrap();
+        let mut sens = solver
+            .sensitivities(&eq, &SensitivitySettings::default())
+            .unwrap();
+        let err = sens.parameter_entry("w", 0).unwrap_err();
+        assert!(err.to_string().contains("penalty weight"), "{err}");
+        // The bound `b` is an element's: exact. Quadratic penalty: x = y,
+        // 2 (x - 2) + s = 0, s = w (2 x - b): x = (4 + w b) / (2 + 2 w).
+        let d = sens.parameter_entry("b", 0).unwrap();
+        assert!((d.dx[0] - 10.0 / 22.0).abs() < 1e-10, "{}", d.dx[0]);
+    }
+
     /// `dx/dA_q` of `Pulled` under each way the budget can bind (hard,
     /// quadratic and exact penalties) against central differences of
     /// re-solves in `A_q`: the weight's right side is read from the
@@ -374,4 +705,15 @@ mod exact_parameters {
             }
         }
     }
+}
+
+/// The macro decides which methods of a parameter it differentiates by its
+/// own list; the runtime type must have each of them, and no more.
+#[test]
+fn the_macro_differentiates_exactly_the_methods_the_runtime_has() {
+    let mut in_macro = gne_macros_codegen::ir::PARAM_METHODS.to_vec();
+    let mut in_core = gne_core::parameter::METHODS.to_vec();
+    in_macro.sort_unstable();
+    in_core.sort_unstable();
+    assert_eq!(in_macro, in_core);
 }

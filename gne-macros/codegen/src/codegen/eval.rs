@@ -36,7 +36,7 @@ pub fn element_structs(game: &Game) -> TokenStream {
         let n = t.nonlinear_vars();
         let bound = t.slots.len() - usize::from(t.linear.is_some());
         let mut offset = 0usize;
-        let bindings = t.slots[..bound].iter().map(|slot| {
+        let bindings: Vec<TokenStream> = t.slots[..bound].iter().map(|slot| {
             let b = &slot.binding;
             let code = match slot.piece {
                 SlotPiece::Whole { scalar: true, .. } | SlotPiece::Component(_) => {
@@ -50,9 +50,31 @@ pub fn element_structs(game: &Game) -> TokenStream {
             };
             offset += slot.piece.count();
             code
-        });
+        }).collect();
         let body = &t.body;
         let doc = format!(" `{}`", t.site.source);
+        // The same body over `ParamDual`s with parameters exchanged, see
+        // `super::parameters`; `n` dual variables (the nonlinear ones).
+        let param_eval = super::parameters::param_body(t).map(|param_body| {
+            quote! {
+                impl #sname<'_> {
+                    #[inline]
+                    fn eval_param(
+                        &self,
+                        __gne_v: &[::gne_core::parameter::ParamDual<#n>; #n],
+                        __gne_p: &__GneParams<#n>,
+                    ) -> [::gne_core::parameter::ParamDual<#n>; #m] {
+                        // As the generic `eval`'s bound would: the methods of dual numbers.
+                        use ::gne_core::num_dual::DualNum as _;
+                        type D = ::gne_core::parameter::ParamDual<#n>;
+                        let __gne_game: &#name = self.__gne_game;
+                        #(let #vars: usize = self.#vars;)*
+                        #(#bindings)*
+                        #param_body
+                    }
+                }
+            }
+        });
         let imp = match t.linear {
             None => quote! {
                 impl ::gne_core::element::ElementFn<#k, #m> for #sname<'_> {
@@ -95,6 +117,7 @@ pub fn element_structs(game: &Game) -> TokenStream {
             }
 
             #imp
+            #param_eval
         }
     });
     quote!(#(#items)*)

@@ -12,6 +12,7 @@ mod helpers;
 mod key;
 mod layout;
 mod multipliers;
+mod parameters;
 mod profile;
 mod structure;
 
@@ -31,6 +32,7 @@ pub fn generate(game: &Game) -> TokenStream {
     let helpers = helpers::helpers(game);
     let layout = layout::layout(game);
     let elements = eval::element_structs(game);
+    let params = parameters::params_struct(game);
     let game_impl = structure::game_impl(game);
     let inherent = profile::inherent_impl(game);
     quote! {
@@ -42,6 +44,7 @@ pub fn generate(game: &Game) -> TokenStream {
         const _: () = {
             #helpers
             #layout
+            #params
             #elements
             #game_impl
             #inherent

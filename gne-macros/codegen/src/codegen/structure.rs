@@ -9,6 +9,7 @@ use quote::quote;
 use super::eval::{element_struct_name, index_vars};
 use super::key::key_name;
 use super::layout::block_field;
+use super::parameters;
 use super::{site_label, variant_name, wrap_loops};
 use crate::ir::{BoundTarget, BoundTemplate, ElemKind, ElementTemplate, Game, RefKey, SlotPiece};
 
@@ -39,6 +40,34 @@ pub fn game_impl(game: &Game) -> TokenStream {
             #pattern => ::gne_core::element::#evaluate(
                 &#s { __gne_game: self, #(#vars),* }, x_local, order, out,
             ),
+        }
+    });
+    let parameter_arms = game.elements.iter().map(|t| {
+        let v = variant_name(game, &t.site);
+        let s = element_struct_name(game, t);
+        let vars = index_vars(game, t);
+        let pattern = if vars.is_empty() {
+            quote!(#key::#v)
+        } else {
+            quote!(#key::#v { #(#vars),* })
+        };
+        let arm = parameters::parameter_arm(game, t, quote!(#s { __gne_game: self, #(#vars),* }));
+        quote!(#pattern => #arm)
+    });
+    let parameter_methods = parameters::parameter_methods(game);
+    let eval_parameter = (!parameters::diff_params(game).is_empty()).then(|| {
+        quote! {
+            fn eval_element_parameter(
+                &self,
+                key: &#key,
+                x_local: &[f64],
+                entry: ::gne_core::game::ParameterEntry,
+                out: &mut ::gne_core::element::ElementOutput,
+            ) -> ::core::result::Result<::gne_core::game::ParameterRead, ::gne_core::element::NonFiniteElement> {
+                match *key {
+                    #(#parameter_arms)*
+                }
+            }
         }
     });
     let nelements = game.elements.len();
@@ -109,6 +138,9 @@ pub fn game_impl(game: &Game) -> TokenStream {
                     #(#arms)*
                 }
             }
+
+            #parameter_methods
+            #eval_parameter
         }
     }
 }

@@ -188,7 +188,21 @@ pub struct Analyzer<'a, 's, 'g> {
     pub refs_allowed: bool,
     /// Parameters read by value expressions so far (for bound messages).
     pub params: Vec<String>,
+    /// Differentiable parameters read where their derivative can be
+    /// followed (see [`super::ParamUse`]).
+    pub diff_reads: Vec<String>,
+    /// Differentiable parameters read inside calls, casts and the like.
+    pub opaque_reads: Vec<String>,
 }
+
+/// The methods of `f64` that `gne_core::parameter::ParamScalar` has too
+/// (its `METHODS`): a parameter may be their receiver in a differentiated
+/// element. The two lists are one list: `tests/tests/sensitivities.rs`
+/// checks that they agree.
+pub const PARAM_METHODS: &[&str] = &[
+    "sqrt", "cbrt", "exp", "exp2", "ln", "log2", "log10", "sin", "cos", "tan", "asin", "acos",
+    "atan", "sinh", "cosh", "tanh", "recip", "powi", "powf", "abs",
+];
 
 impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
     /// An analyzer for a statement in `scope`.
@@ -199,7 +213,32 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
             uses: UseTable::default(),
             refs_allowed,
             params: Vec::new(),
+            diff_reads: Vec::new(),
+            opaque_reads: Vec::new(),
         }
+    }
+
+    /// The differentiable parameters read so far, and how.
+    pub fn param_use(&self) -> super::ParamUse {
+        let mut opaque = self.opaque_reads.clone();
+        opaque.sort();
+        opaque.dedup();
+        let mut reads: Vec<String> = self
+            .diff_reads
+            .iter()
+            .filter(|p| !opaque.contains(p))
+            .cloned()
+            .collect();
+        reads.sort();
+        reads.dedup();
+        super::ParamUse { reads, opaque }
+    }
+
+    /// Marks the differentiable parameters read since `mark` (a length of
+    /// `diff_reads`) as read opaquely.
+    fn opaque_since(&mut self, mark: usize) {
+        let moved = self.diff_reads.split_off(mark);
+        self.opaque_reads.extend(moved);
     }
 
     /// Analyses a value expression.
@@ -261,6 +300,7 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
             }
             Expr::Binary(b) => self.binary(b, e),
             Expr::Call(c) => {
+                let mark = self.diff_reads.len();
                 let args: Vec<Out> = c.args.iter().map(|a| self.value(a)).collect();
                 if args.iter().any(|a| a.poisoned) {
                     return Out::poisoned(e);
@@ -269,6 +309,8 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                 if dual && let Some(out) = self.kink_call(c, &args, e) {
                     return out;
                 }
+                // A user's function takes what it was written for.
+                self.opaque_since(mark);
                 let mut call = c.clone();
                 for (slot, a) in call.args.iter_mut().zip(&args) {
                     *slot = a.expr.clone();
@@ -281,8 +323,16 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                 )
             }
             Expr::MethodCall(m) => {
+                let mark = self.diff_reads.len();
                 let recv = self.value(&m.receiver);
+                if recv.class != Class::Dual
+                    && !PARAM_METHODS.contains(&m.method.to_string().as_str())
+                {
+                    self.opaque_since(mark);
+                }
+                let mark = self.diff_reads.len();
                 let args: Vec<Out> = m.args.iter().map(|a| self.value(a)).collect();
+                self.opaque_since(mark);
                 if recv.poisoned || args.iter().any(|a| a.poisoned) {
                     return Out::poisoned(e);
                 }
@@ -355,7 +405,9 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                 }
             }
             Expr::Cast(c) => {
+                let mark = self.diff_reads.len();
                 let inner = self.value(&c.expr);
+                self.opaque_since(mark);
                 if inner.poisoned {
                     return inner;
                 }
@@ -376,7 +428,12 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                 Out::new(Expr::Cast(c), class, Shape::Scalar)
             }
             Expr::Array(a) => {
+                let mark = self.diff_reads.len();
                 let elems: Vec<Out> = a.elems.iter().map(|x| self.value(x)).collect();
+                if elems.iter().all(|x| x.class != Class::Dual) {
+                    // `[p, 0.0]` would mix types; a dual array lifts every entry.
+                    self.opaque_since(mark);
+                }
                 if elems.iter().any(|x| x.poisoned) {
                     return Out::poisoned(e);
                 }
@@ -408,7 +465,11 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                 }
             }
             Expr::Repeat(r) => {
+                let mark = self.diff_reads.len();
                 let inner = float_literals(self.value(&r.expr));
+                if inner.class != Class::Dual {
+                    self.opaque_since(mark);
+                }
                 if inner.poisoned {
                     return inner;
                 }
@@ -435,6 +496,9 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
             Resolved::Loop | Resolved::Index => Out::new(e.clone(), Class::Int, Shape::Scalar),
             Resolved::Param(p) => {
                 self.params.push(id.to_string());
+                if p.diff.is_some() {
+                    self.diff_reads.push(id.to_string());
+                }
                 let (class, shape) = kind_class(&p.kind);
                 let expr = verbatim(quote_spanned!(id.span()=> __gne_game.#id));
                 Out {
@@ -549,10 +613,14 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
                 if let Expr::Path(p) = node
                     && p.qself.is_none()
                     && let Some(id) = p.path.get_ident()
-                    && let Resolved::Param(_) = self.an.scope.resolve(id)
+                    && let Resolved::Param(p) = self.an.scope.resolve(id)
                 {
+                    let diff = p.diff.is_some();
                     let id = id.clone();
                     self.an.params.push(id.to_string());
+                    if diff {
+                        self.an.opaque_reads.push(id.to_string());
+                    }
                     *node = verbatim(quote_spanned!(id.span()=> __gne_game.#id));
                     return;
                 }

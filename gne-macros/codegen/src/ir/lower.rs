@@ -16,8 +16,9 @@ use super::scope::{Names, Scope, source_text};
 use super::sugar::LetBinding;
 use super::uses::{UsePiece, UseTable};
 use super::{
-    BoundTarget, BoundTemplate, BoundValue, ElemKind, ElementTemplate, Game, Group, LinearPart,
-    Param, PlayerRef, PlayerValues, RefKey, Section, Site, SoftPenalty, StageRange, Var,
+    BoundTarget, BoundTemplate, BoundValue, DiffParam, ElemKind, ElementTemplate, Game, Group,
+    LinearPart, Param, ParamUse, PlayerRef, PlayerValues, RefKey, Section, Site, SoftPenalty,
+    StageRange, Var,
 };
 use crate::diag::Errors;
 use crate::names::upper_snake;
@@ -150,6 +151,7 @@ fn lower_params(def: &GameDef, errors: &mut Errors) -> Vec<Param> {
             name: p.name.clone(),
             ty: p.ty.clone(),
             kind: type_kind(&p.ty),
+            diff: DiffParam::of_type(&p.ty),
         });
     }
     params
@@ -491,6 +493,7 @@ fn soft_penalty(
     let scope = Scope::new(names, None, Vec::new());
     let mut an = Analyzer::new(&scope, errors, false);
     let weight = an.value(&def.weight);
+    let params = dedup(std::mem::take(&mut an.params));
     if weight.poisoned {
         return None;
     }
@@ -512,6 +515,7 @@ fn soft_penalty(
         exact: def.kind == "exact",
         weight: floatify(weight).tokens(),
         text: source_text(&def.weight.to_token_stream()),
+        params,
     })
 }
 
@@ -527,6 +531,7 @@ impl Walker<'_, '_> {
         let mut an = Analyzer::new(scope, self.errors, true);
         let out = an.value(&rel.sides[0]);
         let uses = std::mem::take(&mut an.uses);
+        let param_use = an.param_use();
         if out.poisoned {
             return;
         }
@@ -555,6 +560,7 @@ impl Walker<'_, '_> {
         self.element(
             scope,
             uses,
+            param_use.clone(),
             site,
             ElemKind::Cost,
             1,
@@ -622,6 +628,7 @@ impl Walker<'_, '_> {
             side_params.push(an.params[before..].to_vec());
         }
         let uses = std::mem::take(&mut an.uses);
+        let param_use = an.param_use();
         if outs.iter().any(|o| o.poisoned) {
             return;
         }
@@ -701,6 +708,7 @@ impl Walker<'_, '_> {
             self.element(
                 scope,
                 uses,
+                param_use.clone(),
                 site,
                 inequality,
                 2,
@@ -770,6 +778,7 @@ impl Walker<'_, '_> {
                     self.element(
                         scope,
                         uses,
+                        param_use.clone(),
                         site,
                         ElemKind::Equality,
                         1,
@@ -779,7 +788,16 @@ impl Walker<'_, '_> {
                 } else {
                     let body = vector_difference(l, r, outputs);
                     let splits = vector_splits(l, r, outputs);
-                    self.element(scope, uses, site, ElemKind::Equality, outputs, body, splits);
+                    self.element(
+                        scope,
+                        uses,
+                        param_use.clone(),
+                        site,
+                        ElemKind::Equality,
+                        outputs,
+                        body,
+                        splits,
+                    );
                 }
             }
             RelKind::Le | RelKind::Ge => {
@@ -830,7 +848,16 @@ impl Walker<'_, '_> {
                 )
                 .tokens();
                 let splits = scalar_splits(&outs[small], &outs[big]);
-                self.element(scope, uses, site, inequality, 1, quote!([#g]), splits);
+                self.element(
+                    scope,
+                    uses,
+                    param_use.clone(),
+                    site,
+                    inequality,
+                    1,
+                    quote!([#g]),
+                    splits,
+                );
             }
             RelKind::Ne => unreachable!("rejected above"),
         }
@@ -898,6 +925,7 @@ impl Walker<'_, '_> {
         &mut self,
         scope: &Scope,
         uses: UseTable,
+        param_use: ParamUse,
         site: Site,
         kind: ElemKind,
         outputs: usize,
@@ -948,6 +976,7 @@ impl Walker<'_, '_> {
             linear,
             soft: self.soft.clone(),
             holders: self.holders.clone().filter(|_| kind == ElemKind::Shared),
+            param_use,
         });
     }
 }

@@ -15,12 +15,13 @@ mod scope;
 mod sugar;
 mod uses;
 
+pub use expr::PARAM_METHODS;
 pub use intexpr::IntExpr;
 pub use lower::lower;
 pub use scope::Env;
 
 use proc_macro2::TokenStream;
-use syn::{Attribute, Ident, Type, Visibility};
+use syn::{Attribute, Expr, Ident, Type, Visibility};
 
 /// A validated game.
 pub struct Game {
@@ -53,6 +54,34 @@ pub struct Param {
     pub ty: Type,
     /// What the macro knows about the type.
     pub kind: ValueKind,
+    /// Whether elements can be differentiated in it: an `f64`, or an array
+    /// of them (the array's length expression).
+    pub diff: Option<DiffParam>,
+}
+
+/// A parameter that elements can be differentiated in (see
+/// `gne_core::parameter`).
+#[derive(Clone)]
+pub enum DiffParam {
+    /// `f64`.
+    Scalar,
+    /// `[f64; len]`.
+    Array(Expr),
+}
+
+impl DiffParam {
+    /// The kind of a parameter of type `ty`, if it is differentiable.
+    pub fn of_type(ty: &Type) -> Option<DiffParam> {
+        let is_f64 =
+            |t: &Type| matches!(t, Type::Path(p) if p.qself.is_none() && p.path.is_ident("f64"));
+        match ty {
+            t if is_f64(t) => Some(DiffParam::Scalar),
+            Type::Array(a) if is_f64(&a.elem) => Some(DiffParam::Array(a.len.clone())),
+            Type::Paren(p) => DiffParam::of_type(&p.elem),
+            Type::Group(g) => DiffParam::of_type(&g.elem),
+            _ => None,
+        }
+    }
 }
 
 /// What the macro can tell about a parameter's type from its spelling.
@@ -301,6 +330,20 @@ pub struct ElementTemplate {
     /// For a shared constraint of a `shared(..)` block: its holders (global
     /// player indices, increasing); `None`: every player who reads it.
     pub holders: Option<Vec<usize>>,
+    /// How it reads the differentiable parameters.
+    pub param_use: ParamUse,
+}
+
+/// Which differentiable parameters an element reads, and how.
+#[derive(Clone, Default)]
+pub struct ParamUse {
+    /// Read only where the generated code can follow their derivative
+    /// (arithmetic, the functions of `gne_core::parameter::METHODS`, the
+    /// kinks): the element's parameter variant reads them as dual numbers.
+    pub reads: Vec<String>,
+    /// Read (also) inside a call, a cast or another expression whose
+    /// derivative is unknown: no exact derivative in them.
+    pub opaque: Vec<String>,
 }
 
 /// The penalty of a soft shared constraint.
@@ -312,6 +355,8 @@ pub struct SoftPenalty {
     pub weight: TokenStream,
     /// The weight as written.
     pub text: String,
+    /// The parameters the weight reads.
+    pub params: Vec<String>,
 }
 
 /// The linear part of a split element: its last slot (`L` local variables)

@@ -1,0 +1,231 @@
+//! Derivatives in the game's parameters (`gne_core::parameter`): the
+//! differentiable parameters (`f64`, `[f64; n]`) as dual numbers, each
+//! element's expression once more with its parameter reads exchanged for
+//! them (`eval_param`), and the `Game` methods that list, read, set and
+//! differentiate in them.
+//!
+//! The exchanged expression is the element's own body with
+//! `__gne_game.p` replaced by `__gne_p.p` for the parameters it reads in
+//! arithmetic: a `ParamScalar` takes the place of the `f64` everywhere the
+//! body can hold one, so nothing else about the body changes. Parameters
+//! read inside calls or casts are left as they are, and differentiating in
+//! them reports `ParameterRead::Opaque`.
+
+use proc_macro2::{TokenStream, TokenTree};
+use quote::quote;
+
+use crate::ir::{DiffParam, ElementTemplate, Game, Param};
+
+/// The differentiable parameters, in declaration order (their field index).
+pub fn diff_params(game: &Game) -> Vec<&Param> {
+    game.params.iter().filter(|p| p.diff.is_some()).collect()
+}
+
+/// `__GneParams<K>`: every differentiable parameter as a `ParamScalar<K>`,
+/// the seeded entry carrying the parameter direction.
+pub fn params_struct(game: &Game) -> TokenStream {
+    let params = diff_params(game);
+    if params.is_empty() {
+        return quote!();
+    }
+    let name = &game.name;
+    let fields = params.iter().map(|p| {
+        let id = &p.name;
+        match p.diff.as_ref().expect("differentiable") {
+            DiffParam::Scalar => quote!(#id: ::gne_core::parameter::ParamScalar<K>),
+            DiffParam::Array(len) => quote!(#id: [::gne_core::parameter::ParamScalar<K>; #len]),
+        }
+    });
+    let inits = params.iter().map(|p| {
+        let id = &p.name;
+        match p.diff.as_ref().expect("differentiable") {
+            DiffParam::Scalar => {
+                quote!(#id: ::gne_core::parameter::ParamScalar::constant(__gne_game.#id))
+            }
+            DiffParam::Array(_) => {
+                quote!(#id: __gne_game.#id.map(::gne_core::parameter::ParamScalar::constant))
+            }
+        }
+    });
+    let seeds = params.iter().enumerate().map(|(f, p)| {
+        let id = &p.name;
+        match p.diff.as_ref().expect("differentiable") {
+            DiffParam::Scalar => quote! {
+                #f if __gne_seed.index == 0 => {
+                    __gne_p.#id = ::gne_core::parameter::ParamScalar::seeded(__gne_game.#id);
+                }
+            },
+            DiffParam::Array(_) => quote! {
+                #f => {
+                    if let ::core::option::Option::Some(__gne_x) = __gne_p.#id.get_mut(__gne_seed.index) {
+                        *__gne_x = ::gne_core::parameter::ParamScalar::seeded(__gne_x.value());
+                    }
+                }
+            },
+        }
+    });
+    quote! {
+        /// The differentiable parameters as dual numbers over `K` element
+        /// variables and one parameter direction.
+        struct __GneParams<const K: usize> {
+            #(#fields,)*
+        }
+
+        impl<const K: usize> __GneParams<K> {
+            /// The parameters of `__gne_game`, entry `__gne_seed` seeded
+            /// (an entry out of range seeds nothing).
+            fn new(__gne_game: &#name, __gne_seed: ::gne_core::game::ParameterEntry) -> Self {
+                let mut __gne_p = __GneParams { #(#inits,)* };
+                match __gne_seed.field {
+                    #(#seeds)*
+                    _ => {}
+                }
+                __gne_p
+            }
+        }
+    }
+}
+
+/// The body of `t` with the parameters it reads in arithmetic read from
+/// `__gne_p`; `None` if it reads none.
+pub fn param_body(t: &ElementTemplate) -> Option<TokenStream> {
+    if t.param_use.reads.is_empty() {
+        return None;
+    }
+    Some(exchange(t.body.clone(), &t.param_use.reads))
+}
+
+/// `__gne_game . p` to `__gne_p . p` for `p` in `reads`, in nested groups too.
+fn exchange(tokens: TokenStream, reads: &[String]) -> TokenStream {
+    let trees: Vec<TokenTree> = tokens.into_iter().collect();
+    let mut out = Vec::with_capacity(trees.len());
+    for (i, tree) in trees.iter().enumerate() {
+        match tree {
+            TokenTree::Group(g) => {
+                let mut group = proc_macro2::Group::new(g.delimiter(), exchange(g.stream(), reads));
+                group.set_span(g.span());
+                out.push(TokenTree::Group(group));
+            }
+            TokenTree::Ident(id)
+                if id == "__gne_game"
+                    && matches!(trees.get(i + 1), Some(TokenTree::Punct(p)) if p.as_char() == '.')
+                    && matches!(trees.get(i + 2), Some(TokenTree::Ident(f)) if reads.iter().any(|r| f == r)) =>
+            {
+                out.push(TokenTree::Ident(proc_macro2::Ident::new(
+                    "__gne_p",
+                    id.span(),
+                )));
+            }
+            t => out.push(t.clone()),
+        }
+    }
+    out.into_iter().collect()
+}
+
+/// The field indices of the parameters named in `names`.
+fn fields(game: &Game, names: &[String]) -> Vec<usize> {
+    diff_params(game)
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| names.iter().any(|n| p.name == n))
+        .map(|(f, _)| f)
+        .collect()
+}
+
+/// The arm body of `eval_element_parameter` for template `t`, whose
+/// element struct is built by `construct`.
+pub fn parameter_arm(game: &Game, t: &ElementTemplate, construct: TokenStream) -> TokenStream {
+    let opaque = fields(game, &t.param_use.opaque);
+    let reads = fields(game, &t.param_use.reads);
+    let (n, m) = (t.nonlinear_vars(), t.outputs);
+    let evaluate = (!reads.is_empty()).then(|| {
+        quote! {
+            if [#(#reads),*].contains(&entry.field) {
+                let __gne_e = #construct;
+                let __gne_p = __GneParams::<#n>::new(self, entry);
+                ::gne_core::parameter::evaluate_parameter::<#n, #m>(
+                    &x_local[..#n],
+                    x_local.len(),
+                    |__gne_v| __gne_e.eval_param(__gne_v, &__gne_p),
+                    out,
+                )?;
+                return ::core::result::Result::Ok(::gne_core::game::ParameterRead::Read);
+            }
+        }
+    });
+    let opaque = (!opaque.is_empty()).then(|| {
+        quote! {
+            if [#(#opaque),*].contains(&entry.field) {
+                return ::core::result::Result::Ok(::gne_core::game::ParameterRead::Opaque);
+            }
+        }
+    });
+    quote! {{
+        #opaque
+        #evaluate
+        ::core::result::Result::Ok(::gne_core::game::ParameterRead::NotRead)
+    }}
+}
+
+/// `parameters`, `parameter_value` and `set_parameter_value` of `impl Game`
+/// (nothing for a game without differentiable parameters: the defaults).
+pub fn parameter_methods(game: &Game) -> TokenStream {
+    let params = diff_params(game);
+    if params.is_empty() {
+        return quote!();
+    }
+    let weighted = |p: &Param| {
+        game.elements
+            .iter()
+            .filter_map(|t| t.soft.as_ref())
+            .any(|s| s.params.iter().any(|n| p.name == n))
+    };
+    let infos = params.iter().map(|p| {
+        let (id, text, penalty) = (&p.name, p.name.to_string(), weighted(p));
+        let len = match p.diff.as_ref().expect("differentiable") {
+            DiffParam::Scalar => quote!(1),
+            DiffParam::Array(_) => quote!(self.#id.len()),
+        };
+        quote!(::gne_core::game::ParameterInfo { name: #text, len: #len, penalty_weight: #penalty })
+    });
+    let gets = params.iter().enumerate().map(|(f, p)| {
+        let id = &p.name;
+        match p.diff.as_ref().expect("differentiable") {
+            DiffParam::Scalar => {
+                quote!(#f if entry.index == 0 => ::core::option::Option::Some(self.#id),)
+            }
+            DiffParam::Array(_) => quote!(#f => self.#id.get(entry.index).copied(),),
+        }
+    });
+    let sets = params.iter().enumerate().map(|(f, p)| {
+        let id = &p.name;
+        match p.diff.as_ref().expect("differentiable") {
+            DiffParam::Scalar => quote!(#f if entry.index == 0 => { self.#id = value; true }),
+            DiffParam::Array(_) => quote! {
+                #f => match self.#id.get_mut(entry.index) {
+                    ::core::option::Option::Some(__gne_x) => { *__gne_x = value; true }
+                    ::core::option::Option::None => false,
+                },
+            },
+        }
+    });
+    quote! {
+        fn parameters(&self) -> ::std::vec::Vec<::gne_core::game::ParameterInfo> {
+            ::std::vec![#(#infos),*]
+        }
+
+        fn parameter_value(&self, entry: ::gne_core::game::ParameterEntry) -> ::core::option::Option<f64> {
+            match entry.field {
+                #(#gets)*
+                _ => ::core::option::Option::None,
+            }
+        }
+
+        fn set_parameter_value(&mut self, entry: ::gne_core::game::ParameterEntry, value: f64) -> bool {
+            match entry.field {
+                #(#sets)*
+                _ => false,
+            }
+        }
+    }
+}
