@@ -88,9 +88,9 @@ fn cold(c: &mut Criterion) {
     group.finish();
 }
 
-/// `dz*/dalpha` at the cold solve's solution (N = 10): the factorization
-/// of the linearization and one forward solve for car 2's weight; the solve
-/// itself is not timed.
+/// `dz*/dalpha` and `dz*/dbeta_u` at the cold solve's solution (N = 10):
+/// the factorization of the linearization and one forward solve for car
+/// 2's weight or the effort weight; the solve itself is not timed.
 fn dx_dalpha(c: &mut Criterion) {
     let (mut solver, weights, rollout) = instance(10);
     let eq = solver
@@ -102,6 +102,13 @@ fn dx_dalpha(c: &mut Criterion) {
         b.iter(|| {
             let mut sens = solver.sensitivities(&eq, &settings).expect("linearization");
             sens.weight(1).expect("derivative")
+        })
+    });
+    // A declared parameter: `dF/dbeta_u` from the elements' hyper-duals.
+    c.bench_function("racing/straight_n10_dx_dbeta", |b| {
+        b.iter(|| {
+            let mut sens = solver.sensitivities(&eq, &settings).expect("linearization");
+            sens.parameter_entry("beta_u", 0).expect("derivative")
         })
     });
 }
