@@ -957,18 +957,50 @@ const _: () = {
             }
         }
         fn parameters(&self) -> ::std::vec::Vec<::gne_core::game::ParameterInfo> {
-            ::std::vec![
-                ::gne_core::game::ParameterInfo { name : "dt", len : 1, penalty_weight :
-                false }, ::gne_core::game::ParameterInfo { name : "beta_u", len : 1,
-                penalty_weight : false }, ::gne_core::game::ParameterInfo { name :
-                "d_safe", len : 1, penalty_weight : false },
-                ::gne_core::game::ParameterInfo { name : "v_max", len : self.v_max.len(),
-                penalty_weight : false }, ::gne_core::game::ParameterInfo { name :
-                "half_width", len : 1, penalty_weight : false },
-                ::gne_core::game::ParameterInfo { name : "accel_limit", len : 1,
-                penalty_weight : false }, ::gne_core::game::ParameterInfo { name :
-                "steer_limit", len : 1, penalty_weight : false }
-            ]
+            ::std::vec::Vec::from([
+                ::gne_core::game::ParameterInfo {
+                    name: "dt",
+                    len: 1,
+                    penalty_weight: false,
+                    in_bounds: false,
+                },
+                ::gne_core::game::ParameterInfo {
+                    name: "beta_u",
+                    len: 1,
+                    penalty_weight: false,
+                    in_bounds: false,
+                },
+                ::gne_core::game::ParameterInfo {
+                    name: "d_safe",
+                    len: 1,
+                    penalty_weight: false,
+                    in_bounds: false,
+                },
+                ::gne_core::game::ParameterInfo {
+                    name: "v_max",
+                    len: self.v_max.len(),
+                    penalty_weight: false,
+                    in_bounds: true,
+                },
+                ::gne_core::game::ParameterInfo {
+                    name: "half_width",
+                    len: 1,
+                    penalty_weight: false,
+                    in_bounds: true,
+                },
+                ::gne_core::game::ParameterInfo {
+                    name: "accel_limit",
+                    len: 1,
+                    penalty_weight: false,
+                    in_bounds: true,
+                },
+                ::gne_core::game::ParameterInfo {
+                    name: "steer_limit",
+                    len: 1,
+                    penalty_weight: false,
+                    in_bounds: true,
+                },
+            ])
         }
         fn parameter_value(
             &self,

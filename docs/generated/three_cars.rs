@@ -800,11 +800,20 @@ const _: () = {
             }
         }
         fn parameters(&self) -> ::std::vec::Vec<::gne_core::game::ParameterInfo> {
-            ::std::vec![
-                ::gne_core::game::ParameterInfo { name : "x0", len : self.x0.len(),
-                penalty_weight : false }, ::gne_core::game::ParameterInfo { name : "dt",
-                len : 1, penalty_weight : false }
-            ]
+            ::std::vec::Vec::from([
+                ::gne_core::game::ParameterInfo {
+                    name: "x0",
+                    len: self.x0.len(),
+                    penalty_weight: false,
+                    in_bounds: false,
+                },
+                ::gne_core::game::ParameterInfo {
+                    name: "dt",
+                    len: 1,
+                    penalty_weight: false,
+                    in_bounds: false,
+                },
+            ])
         }
         fn parameter_value(
             &self,

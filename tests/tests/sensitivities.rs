@@ -523,6 +523,53 @@ mod exact_parameters {
     }
 
     game! {
+        /// Box bounds that read a parameter, one active for each player.
+        struct Capped {
+            params { cap: [f64; 2], w: f64 }
+            player a { var x; minimize (x - 5.0) * (x - 5.0) * w; subject_to { x <= cap[0]; } }
+            player b { var y; minimize (y - a.x) * (y - a.x); subject_to { y >= cap[1]; } }
+        }
+    }
+
+    /// `x = cap0` and `y = max(x, cap1)`: with `cap1 > cap0` both bounds
+    /// hold, with `cap1 < cap0` only `a`'s, and `y` follows `x`. The bounds'
+    /// rates come from differences of the bounds, `F`'s from the duals.
+    #[test]
+    fn parameters_read_by_box_bounds_move_the_held_components() {
+        for (cap1, dy) in [(3.0, [0.0, 1.0]), (-1.0, [1.0, 0.0])] {
+            let w = 1.5;
+            let mut solver = GameSolver::new(Capped {
+                cap: [2.0, cap1],
+                w,
+            });
+            let weights = SharedWeights::normalized(solver.structure().unwrap());
+            let eq = solver.solve(&weights, Start::Cold).unwrap();
+            let mut sens = solver
+                .sensitivities(&eq, &SensitivitySettings::default())
+                .unwrap();
+            for (index, dx, dy) in [(0, 1.0, dy[0]), (1, 0.0, dy[1])] {
+                let d = sens.parameter_entry("cap", index).unwrap();
+                assert!(
+                    (d.dx[0] - dx).abs() < 1e-7 && (d.dx[1] - dy).abs() < 1e-7,
+                    "cap1 = {cap1}, cap[{index}]: {:?}",
+                    d.dx
+                );
+                // J_a = w (x - 5)^2: dJ_a/dcap0 = 2 w (cap0 - 5).
+                let dja = if index == 0 {
+                    2.0 * w * (2.0 - 5.0)
+                } else {
+                    0.0
+                };
+                assert!((d.dcost[0] - dja).abs() < 1e-7, "{:?}", d.dcost);
+            }
+            // `w` is read by a cost, not a bound: `x` stays at its cap.
+            let d = sens.parameter_entry("w", 0).unwrap();
+            assert!(d.dx.iter().all(|v| v.abs() < 1e-12), "{:?}", d.dx);
+            assert!((d.dcost[0] - 9.0).abs() < 1e-7, "{:?}", d.dcost);
+        }
+    }
+
+    game! {
         /// `w` weighs a soft shared constraint; `b` is its bound.
         struct Soft {
             params { w: f64, b: f64 }

@@ -380,6 +380,9 @@ pub struct ParameterInfo {
     /// Whether a penalty weight of a `shared soft(..)` block reads it (that
     /// dependence is not an element's, so it has no exact derivative).
     pub penalty_weight: bool,
+    /// Whether a bound reads it (`x <= lim`, `x[0] = x0`): the bounds'
+    /// derivatives in it are then differenced; otherwise they are zero.
+    pub in_bounds: bool,
 }
 
 /// How an element depends on a parameter ([`Game::eval_element_parameter`]).

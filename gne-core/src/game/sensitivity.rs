@@ -445,11 +445,14 @@ impl<G: Game> Sensitivities<'_, G> {
         name: &str,
         index: usize,
     ) -> Result<(Vec<f64>, Vec<f64>), GameError> {
-        let (entry, value) = resolve_parameter(self.solver.game(), name, index)?;
+        let (entry, value, in_bounds) = resolve_parameter(self.solver.game(), name, index)?;
         let z = &self.z;
         let (df, dcost) = self.solver.with_compiled(&self.weights, |system, _| {
             system.parameter_derivative(z, entry, name)
         })?;
+        if !in_bounds {
+            return Ok((self.rhs(|j| df[j], |_| 0.0), dcost));
+        }
         // Only bounds are differenced (exact for bounds affine in the parameter).
         let h = self.settings.parameter_step * (1.0 + value.abs());
         let set = |g: &mut G, v: f64| {
@@ -551,12 +554,13 @@ impl<G: Game> Sensitivities<'_, G> {
     }
 }
 
-/// The entry `index` of the parameter `name` and its value.
+/// The entry `index` of the parameter `name`, its value, and whether a
+/// bound reads it.
 fn resolve_parameter<G: Game>(
     game: &G,
     name: &str,
     index: usize,
-) -> Result<(ParameterEntry, f64), GameError> {
+) -> Result<(ParameterEntry, f64, bool), GameError> {
     let params = game.parameters();
     let unknown = || GameError::UnknownParameter {
         name: name.to_owned(),
@@ -595,7 +599,7 @@ fn resolve_parameter<G: Game>(
             index,
         });
     }
-    Ok((entry, value))
+    Ok((entry, value, params[field].in_bounds))
 }
 
 /// The bounds, and optionally `F` and the costs, with a parameter moved.

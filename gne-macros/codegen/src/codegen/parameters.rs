@@ -180,13 +180,22 @@ pub fn parameter_methods(game: &Game) -> TokenStream {
             .filter_map(|t| t.soft.as_ref())
             .any(|s| s.params.iter().any(|n| p.name == n))
     };
+    let bounded = |p: &Param| {
+        game.bounds
+            .iter()
+            .any(|b| b.params.iter().any(|n| p.name == n))
+    };
     let infos = params.iter().map(|p| {
-        let (id, text, penalty) = (&p.name, p.name.to_string(), weighted(p));
+        let (id, text, penalty, in_bounds) = (&p.name, p.name.to_string(), weighted(p), bounded(p));
         let len = match p.diff.as_ref().expect("differentiable") {
             DiffParam::Scalar => quote!(1),
             DiffParam::Array(_) => quote!(self.#id.len()),
         };
-        quote!(::gne_core::game::ParameterInfo { name: #text, len: #len, penalty_weight: #penalty })
+        quote! {
+            ::gne_core::game::ParameterInfo {
+                name: #text, len: #len, penalty_weight: #penalty, in_bounds: #in_bounds,
+            }
+        }
     });
     let gets = params.iter().enumerate().map(|(f, p)| {
         let id = &p.name;
@@ -211,7 +220,7 @@ pub fn parameter_methods(game: &Game) -> TokenStream {
     });
     quote! {
         fn parameters(&self) -> ::std::vec::Vec<::gne_core::game::ParameterInfo> {
-            ::std::vec![#(#infos),*]
+            ::std::vec::Vec::from([#(#infos),*])
         }
 
         fn parameter_value(&self, entry: ::gne_core::game::ParameterEntry) -> ::core::option::Option<f64> {
