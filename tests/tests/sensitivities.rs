@@ -377,7 +377,7 @@ mod edge_cases {
 }
 
 mod exact_parameters {
-    use gne_core::game::{GameSolver, SensitivitySettings, SharedWeights, Start};
+    use gne_core::game::{Derivative, GameSolver, SensitivitySettings, SharedWeights, Start};
     use gne_macros::game;
 
     game! {
@@ -387,6 +387,27 @@ mod exact_parameters {
             player p { var x; minimize (x - t) * (x - t) + x * q.y; }
             player q { var y; minimize (y - 2.0 * t) * (y - 2.0 * t) * t; }
             shared { p.x + q.y <= 1.5 * t; }
+        }
+    }
+
+    /// `Pulled`'s derivative `da` against `PulledFixed`'s `db` (whose `x` is
+    /// `[x, t, y]`): the positions and both costs, to `tol`.
+    fn assert_same_derivative(da: &Derivative, db: &Derivative, tol: f64) {
+        for (ia, ib) in [(0, 0), (1, 2)] {
+            assert!(
+                (da.dx[ia] - db.dx[ib]).abs() < tol,
+                "{:?} vs {:?}",
+                da.dx,
+                db.dx
+            );
+        }
+        for p in 0..2 {
+            assert!(
+                (da.dcost[p] - db.dcost[p]).abs() < tol,
+                "{:?} vs {:?}",
+                da.dcost,
+                db.dcost
+            );
         }
     }
 
@@ -428,22 +449,7 @@ mod exact_parameters {
             "the fixed variable moves with t0: {}",
             db.dx[1]
         );
-        for (ia, ib) in [(0, 0), (1, 2)] {
-            assert!(
-                (da.dx[ia] - db.dx[ib]).abs() < 1e-7,
-                "{:?} vs {:?}",
-                da.dx,
-                db.dx
-            );
-        }
-        for p in 0..2 {
-            assert!(
-                (da.dcost[p] - db.dcost[p]).abs() < 1e-7,
-                "{:?} vs {:?}",
-                da.dcost,
-                db.dcost
-            );
-        }
+        assert_same_derivative(&da, &db, 1e-7);
     }
 
     /// The macro's own derivative in `t` (`parameter_entry`) against the
@@ -472,22 +478,7 @@ mod exact_parameters {
             .unwrap()
             .parameter(0.8, |g, v| g.t0 = v)
             .unwrap();
-        for (ia, ib) in [(0, 0), (1, 2)] {
-            assert!(
-                (da.dx[ia] - db.dx[ib]).abs() < 1e-10,
-                "{:?} vs {:?}",
-                da.dx,
-                db.dx
-            );
-        }
-        for p in 0..2 {
-            assert!(
-                (da.dcost[p] - db.dcost[p]).abs() < 1e-10,
-                "{:?} vs {:?}",
-                da.dcost,
-                db.dcost
-            );
-        }
+        assert_same_derivative(&da, &db, 1e-10);
     }
 
     game! {

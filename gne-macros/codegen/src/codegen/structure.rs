@@ -22,15 +22,19 @@ pub fn game_impl(game: &Game) -> TokenStream {
         .enumerate()
         .map(|(n, b)| bound_code(game, n, b));
     let elements = game.elements.iter().map(|t| element_code(game, t));
-    let arms = game.elements.iter().map(|t| {
+    // `Key::Variant { i, k }` (or `Key::Variant`) and the element struct's name.
+    let key_pattern = |t: &ElementTemplate| {
         let v = variant_name(game, &t.site);
-        let s = element_struct_name(game, t);
         let vars = index_vars(game, t);
         let pattern = if vars.is_empty() {
             quote!(#key::#v)
         } else {
             quote!(#key::#v { #(#vars),* })
         };
+        (pattern, element_struct_name(game, t), vars)
+    };
+    let arms = game.elements.iter().map(|t| {
+        let (pattern, s, vars) = key_pattern(t);
         let evaluate = if t.linear.is_some() {
             quote!(evaluate_split)
         } else {
@@ -43,14 +47,7 @@ pub fn game_impl(game: &Game) -> TokenStream {
         }
     });
     let parameter_arms = game.elements.iter().map(|t| {
-        let v = variant_name(game, &t.site);
-        let s = element_struct_name(game, t);
-        let vars = index_vars(game, t);
-        let pattern = if vars.is_empty() {
-            quote!(#key::#v)
-        } else {
-            quote!(#key::#v { #(#vars),* })
-        };
+        let (pattern, s, vars) = key_pattern(t);
         let arm = parameters::parameter_arm(game, t, quote!(#s { __gne_game: self, #(#vars),* }));
         quote!(#pattern => #arm)
     });
