@@ -280,6 +280,7 @@ const _: () = {
         half_width: ::gne_core::parameter::ParamScalar<K>,
         accel_limit: ::gne_core::parameter::ParamScalar<K>,
         steer_limit: ::gne_core::parameter::ParamScalar<K>,
+        init: [[::gne_core::parameter::ParamScalar<K>; 6]; 2],
     }
     impl<const K: usize> __GneParams<K> {
         /// The parameters of `__gne_game`, entry `__gne_seed` seeded
@@ -304,6 +305,11 @@ const _: () = {
                 steer_limit: ::gne_core::parameter::ParamScalar::constant(
                     __gne_game.steer_limit,
                 ),
+                init: __gne_game
+                    .init
+                    .map(|__gne_r| {
+                        __gne_r.map(::gne_core::parameter::ParamScalar::constant)
+                    }),
             };
             match __gne_seed.field {
                 0usize if __gne_seed.index == 0 => {
@@ -345,6 +351,17 @@ const _: () = {
                     __gne_p.steer_limit = ::gne_core::parameter::ParamScalar::seeded(
                         __gne_game.steer_limit,
                     );
+                }
+                7usize => {
+                    if let ::core::option::Option::Some(__gne_x) = __gne_p
+                        .init
+                        .as_flattened_mut()
+                        .get_mut(__gne_seed.index)
+                    {
+                        *__gne_x = ::gne_core::parameter::ParamScalar::seeded(
+                            __gne_x.value(),
+                        );
+                    }
                 }
                 _ => {}
             }
@@ -1000,6 +1017,12 @@ const _: () = {
                     penalty_weight: false,
                     in_bounds: true,
                 },
+                ::gne_core::game::ParameterInfo {
+                    name: "init",
+                    len: self.init.as_flattened().len(),
+                    penalty_weight: false,
+                    in_bounds: true,
+                },
             ])
         }
         fn parameter_value(
@@ -1020,6 +1043,7 @@ const _: () = {
                 6usize if entry.index == 0 => {
                     ::core::option::Option::Some(self.steer_limit)
                 }
+                7usize => self.init.as_flattened().get(entry.index).copied(),
                 _ => ::core::option::Option::None,
             }
         }
@@ -1061,6 +1085,15 @@ const _: () = {
                 6usize if entry.index == 0 => {
                     self.steer_limit = value;
                     true
+                }
+                7usize => {
+                    match self.init.as_flattened_mut().get_mut(entry.index) {
+                        ::core::option::Option::Some(__gne_x) => {
+                            *__gne_x = value;
+                            true
+                        }
+                        ::core::option::Option::None => false,
+                    }
                 }
                 _ => false,
             }

@@ -207,8 +207,8 @@ fn check_racing(track: Track, alpha: f64) {
     let weights = SharedWeights::per_player(solver.structure().unwrap(), &[1.0, alpha]).unwrap();
     let eq = solver.solve(&weights, Start::Primal(&rollout)).unwrap();
     assert!(eq.is_solved());
-    // Car 2's initial speed (state component 2): a parameter that moves a
-    // fixed variable, x[0] of its state.
+    // Car 2's initial progress `s` (state component 2 of `[v, e_psi, s, e_y,
+    // X, Y]`): a parameter that moves a fixed variable, x[0] of its state.
     let v0 = solver.game().init[1][2];
     let (d_alpha, d_init) = {
         let mut sens = solver
@@ -221,6 +221,15 @@ fn check_racing(track: Track, alpha: f64) {
         );
         let a = sens.weight(1).unwrap();
         let i = sens.parameter(v0, |g, v| g.init[1][2] = v).unwrap();
+        // The same entry declared: `init[1][2]` is entry 6 + 2 of
+        // `[[f64; 6]; 2]`, read by bounds only (differenced in both).
+        let declared = sens.parameter_entry("init", 8).unwrap();
+        let gap = declared
+            .dx
+            .iter()
+            .zip(&i.dx)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        assert!(gap < 1e-9, "init[1][2] declared vs closure: {gap:e}");
         // `dt` reaches `rk4_step`, a function: no exact derivative there.
         let err = sens.parameter_entry("dt", 0).unwrap_err().to_string();
         assert!(

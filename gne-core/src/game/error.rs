@@ -104,8 +104,8 @@ pub enum GameError {
     },
     /// No parameter of that name and entry can be differentiated in.
     #[error(
-        "no differentiable parameter `{name}` with entry {index}: the game's `f64` and \
-         `[f64; n]` parameters are {known}"
+        "no differentiable parameter `{name}` with entry {index}: the game's `f64`, \
+         `[f64; n]` and `[[f64; n]; m]` parameters are {known}"
     )]
     UnknownParameter {
         /// The name given.

@@ -322,7 +322,8 @@ pub trait Game {
 
     /// The parameters the elements can be differentiated in
     /// ([`Game::eval_element_parameter`]), for their current values. `game!`
-    /// lists every `f64` and `[f64; n]` parameter; the default, none.
+    /// lists every `f64`, `[f64; n]` and `[[f64; n]; m]` parameter; the
+    /// default, none.
     fn parameters(&self) -> Vec<ParameterInfo> {
         Vec::new()
     }
@@ -366,7 +367,8 @@ pub trait Game {
 pub struct ParameterEntry {
     /// Position in [`Game::parameters`].
     pub field: usize,
-    /// The entry of an array parameter; `0` for a scalar.
+    /// The entry of an array parameter, row by row for an array of arrays
+    /// (`[r][c]` of `[[f64; n]; m]` is `r n + c`); `0` for a scalar.
     pub index: usize,
 }
 
@@ -375,7 +377,8 @@ pub struct ParameterEntry {
 pub struct ParameterInfo {
     /// Its name (the field of the game).
     pub name: &'static str,
-    /// Number of entries: `1` for a scalar, `n` for `[f64; n]`.
+    /// Number of entries: `1` for a scalar, `n` for `[f64; n]`, `m n` for
+    /// `[[f64; n]; m]` (entry `r n + c` is `[r][c]`).
     pub len: usize,
     /// Whether a penalty weight of a `shared soft(..)` block reads it (that
     /// dependence is not an element's, so it has no exact derivative).

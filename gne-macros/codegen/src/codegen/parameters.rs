@@ -34,6 +34,9 @@ pub fn params_struct(game: &Game) -> TokenStream {
         match p.diff.as_ref().expect("differentiable") {
             DiffParam::Scalar => quote!(#id: ::gne_core::parameter::ParamScalar<K>),
             DiffParam::Array(len) => quote!(#id: [::gne_core::parameter::ParamScalar<K>; #len]),
+            DiffParam::Matrix(rows, cols) => {
+                quote!(#id: [[::gne_core::parameter::ParamScalar<K>; #cols]; #rows])
+            }
         }
     });
     let inits = params.iter().map(|p| {
@@ -45,6 +48,9 @@ pub fn params_struct(game: &Game) -> TokenStream {
             DiffParam::Array(_) => {
                 quote!(#id: __gne_game.#id.map(::gne_core::parameter::ParamScalar::constant))
             }
+            DiffParam::Matrix(..) => quote! {
+                #id: __gne_game.#id.map(|__gne_r| __gne_r.map(::gne_core::parameter::ParamScalar::constant))
+            },
         }
     });
     let seeds = params.iter().enumerate().map(|(f, p)| {
@@ -55,13 +61,16 @@ pub fn params_struct(game: &Game) -> TokenStream {
                     __gne_p.#id = ::gne_core::parameter::ParamScalar::seeded(__gne_game.#id);
                 }
             },
-            DiffParam::Array(_) => quote! {
-                #f => {
-                    if let ::core::option::Option::Some(__gne_x) = __gne_p.#id.get_mut(__gne_seed.index) {
-                        *__gne_x = ::gne_core::parameter::ParamScalar::seeded(__gne_x.value());
+            DiffParam::Array(_) | DiffParam::Matrix(..) => {
+                let entries = flattened(quote!(__gne_p.#id), p, true);
+                quote! {
+                    #f => {
+                        if let ::core::option::Option::Some(__gne_x) = #entries.get_mut(__gne_seed.index) {
+                            *__gne_x = ::gne_core::parameter::ParamScalar::seeded(__gne_x.value());
+                        }
                     }
                 }
-            },
+            }
         }
     });
     quote! {
@@ -189,7 +198,10 @@ pub fn parameter_methods(game: &Game) -> TokenStream {
         let (id, text, penalty, in_bounds) = (&p.name, p.name.to_string(), weighted(p), bounded(p));
         let len = match p.diff.as_ref().expect("differentiable") {
             DiffParam::Scalar => quote!(1),
-            DiffParam::Array(_) => quote!(self.#id.len()),
+            DiffParam::Array(_) | DiffParam::Matrix(..) => {
+                let entries = flattened(quote!(self.#id), p, false);
+                quote!(#entries.len())
+            }
         };
         quote! {
             ::gne_core::game::ParameterInfo {
@@ -203,19 +215,25 @@ pub fn parameter_methods(game: &Game) -> TokenStream {
             DiffParam::Scalar => {
                 quote!(#f if entry.index == 0 => ::core::option::Option::Some(self.#id),)
             }
-            DiffParam::Array(_) => quote!(#f => self.#id.get(entry.index).copied(),),
+            DiffParam::Array(_) | DiffParam::Matrix(..) => {
+                let entries = flattened(quote!(self.#id), p, false);
+                quote!(#f => #entries.get(entry.index).copied(),)
+            }
         }
     });
     let sets = params.iter().enumerate().map(|(f, p)| {
         let id = &p.name;
         match p.diff.as_ref().expect("differentiable") {
             DiffParam::Scalar => quote!(#f if entry.index == 0 => { self.#id = value; true }),
-            DiffParam::Array(_) => quote! {
-                #f => match self.#id.get_mut(entry.index) {
+            DiffParam::Array(_) | DiffParam::Matrix(..) => {
+                let entries = flattened(quote!(self.#id), p, true);
+                quote! {
+                #f => match #entries.get_mut(entry.index) {
                     ::core::option::Option::Some(__gne_x) => { *__gne_x = value; true }
                     ::core::option::Option::None => false,
                 },
-            },
+                }
+            }
         }
     });
     quote! {
@@ -236,5 +254,15 @@ pub fn parameter_methods(game: &Game) -> TokenStream {
                 _ => false,
             }
         }
+    }
+}
+
+/// The entries of an array or array-of-arrays parameter `place` as one
+/// slice, row by row (`ParameterEntry::index` numbers them so).
+fn flattened(place: TokenStream, p: &Param, mutable: bool) -> TokenStream {
+    match (p.diff.as_ref(), mutable) {
+        (Some(DiffParam::Matrix(..)), false) => quote!(#place.as_flattened()),
+        (Some(DiffParam::Matrix(..)), true) => quote!(#place.as_flattened_mut()),
+        _ => place,
     }
 }

@@ -55,7 +55,7 @@ pub struct Param {
     /// What the macro knows about the type.
     pub kind: ValueKind,
     /// Whether elements can be differentiated in it: an `f64`, or an array
-    /// of them (the array's length expression).
+    /// or array of arrays of them (with the lengths' expressions).
     pub diff: Option<DiffParam>,
 }
 
@@ -67,6 +67,8 @@ pub enum DiffParam {
     Scalar,
     /// `[f64; len]`.
     Array(Expr),
+    /// `[[f64; cols]; rows]`, its entries numbered row by row.
+    Matrix(Expr, Expr),
 }
 
 impl DiffParam {
@@ -77,6 +79,12 @@ impl DiffParam {
         match ty {
             t if is_f64(t) => Some(DiffParam::Scalar),
             Type::Array(a) if is_f64(&a.elem) => Some(DiffParam::Array(a.len.clone())),
+            Type::Array(a) => match &*a.elem {
+                Type::Array(r) if is_f64(&r.elem) => {
+                    Some(DiffParam::Matrix(a.len.clone(), r.len.clone()))
+                }
+                _ => None,
+            },
             Type::Paren(p) => DiffParam::of_type(&p.elem),
             Type::Group(g) => DiffParam::of_type(&g.elem),
             _ => None,
