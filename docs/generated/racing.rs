@@ -270,104 +270,6 @@ const _: () = {
             g0_v1,
         })
     }
-    /// The differentiable parameters as dual numbers over `K` element
-    /// variables and one parameter direction.
-    struct __GneParams<const K: usize> {
-        dt: ::gne_core::parameter::ParamScalar<K>,
-        beta_u: ::gne_core::parameter::ParamScalar<K>,
-        d_safe: ::gne_core::parameter::ParamScalar<K>,
-        v_max: [::gne_core::parameter::ParamScalar<K>; 2],
-        half_width: ::gne_core::parameter::ParamScalar<K>,
-        accel_limit: ::gne_core::parameter::ParamScalar<K>,
-        steer_limit: ::gne_core::parameter::ParamScalar<K>,
-        init: [[::gne_core::parameter::ParamScalar<K>; 6]; 2],
-    }
-    impl<const K: usize> __GneParams<K> {
-        /// The parameters of `__gne_game`, entry `__gne_seed` seeded
-        /// (an entry out of range seeds nothing).
-        fn new(
-            __gne_game: &RacingGame,
-            __gne_seed: ::gne_core::game::ParameterEntry,
-        ) -> Self {
-            let mut __gne_p = __GneParams {
-                dt: ::gne_core::parameter::ParamScalar::constant(__gne_game.dt),
-                beta_u: ::gne_core::parameter::ParamScalar::constant(__gne_game.beta_u),
-                d_safe: ::gne_core::parameter::ParamScalar::constant(__gne_game.d_safe),
-                v_max: __gne_game
-                    .v_max
-                    .map(::gne_core::parameter::ParamScalar::constant),
-                half_width: ::gne_core::parameter::ParamScalar::constant(
-                    __gne_game.half_width,
-                ),
-                accel_limit: ::gne_core::parameter::ParamScalar::constant(
-                    __gne_game.accel_limit,
-                ),
-                steer_limit: ::gne_core::parameter::ParamScalar::constant(
-                    __gne_game.steer_limit,
-                ),
-                init: __gne_game
-                    .init
-                    .map(|__gne_r| {
-                        __gne_r.map(::gne_core::parameter::ParamScalar::constant)
-                    }),
-            };
-            match __gne_seed.field {
-                0usize if __gne_seed.index == 0 => {
-                    __gne_p.dt = ::gne_core::parameter::ParamScalar::seeded(
-                        __gne_game.dt,
-                    );
-                }
-                1usize if __gne_seed.index == 0 => {
-                    __gne_p.beta_u = ::gne_core::parameter::ParamScalar::seeded(
-                        __gne_game.beta_u,
-                    );
-                }
-                2usize if __gne_seed.index == 0 => {
-                    __gne_p.d_safe = ::gne_core::parameter::ParamScalar::seeded(
-                        __gne_game.d_safe,
-                    );
-                }
-                3usize => {
-                    if let ::core::option::Option::Some(__gne_x) = __gne_p
-                        .v_max
-                        .get_mut(__gne_seed.index)
-                    {
-                        *__gne_x = ::gne_core::parameter::ParamScalar::seeded(
-                            __gne_x.value(),
-                        );
-                    }
-                }
-                4usize if __gne_seed.index == 0 => {
-                    __gne_p.half_width = ::gne_core::parameter::ParamScalar::seeded(
-                        __gne_game.half_width,
-                    );
-                }
-                5usize if __gne_seed.index == 0 => {
-                    __gne_p.accel_limit = ::gne_core::parameter::ParamScalar::seeded(
-                        __gne_game.accel_limit,
-                    );
-                }
-                6usize if __gne_seed.index == 0 => {
-                    __gne_p.steer_limit = ::gne_core::parameter::ParamScalar::seeded(
-                        __gne_game.steer_limit,
-                    );
-                }
-                7usize => {
-                    if let ::core::option::Option::Some(__gne_x) = __gne_p
-                        .init
-                        .as_flattened_mut()
-                        .get_mut(__gne_seed.index)
-                    {
-                        *__gne_x = ::gne_core::parameter::ParamScalar::seeded(
-                            __gne_x.value(),
-                        );
-                    }
-                }
-                _ => {}
-            }
-            __gne_p
-        }
-    }
     /// `-x[horizon][2] + car[1 - i].x[horizon][2]`
     struct __ElemCarMinimize0<'a> {
         __gne_game: &'a RacingGame,
@@ -411,7 +313,7 @@ const _: () = {
         fn eval_param(
             &self,
             __gne_v: &[::gne_core::parameter::ParamDual<2usize>; 2usize],
-            __gne_p: &__GneParams<2usize>,
+            __gne_entry: ::gne_core::game::ParameterEntry,
         ) -> [::gne_core::parameter::ParamDual<2usize>; 1usize] {
             use ::gne_core::num_dual::DualNum as _;
             type D = ::gne_core::parameter::ParamDual<2usize>;
@@ -420,7 +322,10 @@ const _: () = {
             let k: usize = self.k;
             let __gne_s0: D = __gne_v[0usize];
             let __gne_s1: D = __gne_v[1usize];
-            [(__gne_s0 * __gne_s0 + __gne_s1 * __gne_s1) * (__gne_p.beta_u / 2.0)]
+            let __gne_p_beta_u = ::gne_core::parameter::scalar::<
+                2usize,
+            >(__gne_game.beta_u, 1usize, __gne_entry);
+            [(__gne_s0 * __gne_s0 + __gne_s1 * __gne_s1) * (__gne_p_beta_u / 2.0)]
         }
     }
     /// `x[k + 1] == rk4_step(&track, &x[k], &u[k], dt)`
@@ -518,7 +423,7 @@ const _: () = {
         fn eval_param(
             &self,
             __gne_v: &[::gne_core::parameter::ParamDual<4usize>; 4usize],
-            __gne_p: &__GneParams<4usize>,
+            __gne_entry: ::gne_core::game::ParameterEntry,
         ) -> [::gne_core::parameter::ParamDual<4usize>; 1usize] {
             use ::gne_core::num_dual::DualNum as _;
             type D = ::gne_core::parameter::ParamDual<4usize>;
@@ -528,8 +433,11 @@ const _: () = {
             let __gne_s1: D = __gne_v[1usize];
             let __gne_s2: D = __gne_v[2usize];
             let __gne_s3: D = __gne_v[3usize];
+            let __gne_p_d_safe = ::gne_core::parameter::scalar::<
+                4usize,
+            >(__gne_game.d_safe, 2usize, __gne_entry);
             [
-                D::from(__gne_p.d_safe * __gne_p.d_safe)
+                D::from(__gne_p_d_safe * __gne_p_d_safe)
                     - ((__gne_s0 - __gne_s2) * (__gne_s0 - __gne_s2)
                         + (__gne_s1 - __gne_s3) * (__gne_s1 - __gne_s3)),
             ]
@@ -1119,14 +1027,13 @@ const _: () = {
                             i,
                             k,
                         };
-                        let __gne_p = __GneParams::<2usize>::new(self, entry);
                         ::gne_core::parameter::evaluate_parameter::<
                             2usize,
                             1usize,
                         >(
                             &x_local[..2usize],
                             x_local.len(),
-                            |__gne_v| __gne_e.eval_param(__gne_v, &__gne_p),
+                            |__gne_v| __gne_e.eval_param(__gne_v, entry),
                             out,
                         )?;
                         return ::core::result::Result::Ok(
@@ -1149,14 +1056,13 @@ const _: () = {
                             __gne_game: self,
                             k,
                         };
-                        let __gne_p = __GneParams::<4usize>::new(self, entry);
                         ::gne_core::parameter::evaluate_parameter::<
                             4usize,
                             1usize,
                         >(
                             &x_local[..4usize],
                             x_local.len(),
-                            |__gne_v| __gne_e.eval_param(__gne_v, &__gne_p),
+                            |__gne_v| __gne_e.eval_param(__gne_v, entry),
                             out,
                         )?;
                         return ::core::result::Result::Ok(

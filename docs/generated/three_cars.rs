@@ -304,44 +304,6 @@ const _: () = {
             g2_v1,
         })
     }
-    /// The differentiable parameters as dual numbers over `K` element
-    /// variables and one parameter direction.
-    struct __GneParams<const K: usize> {
-        x0: [::gne_core::parameter::ParamScalar<K>; 3],
-        dt: ::gne_core::parameter::ParamScalar<K>,
-    }
-    impl<const K: usize> __GneParams<K> {
-        /// The parameters of `__gne_game`, entry `__gne_seed` seeded
-        /// (an entry out of range seeds nothing).
-        fn new(
-            __gne_game: &ThreeCars,
-            __gne_seed: ::gne_core::game::ParameterEntry,
-        ) -> Self {
-            let mut __gne_p = __GneParams {
-                x0: __gne_game.x0.map(::gne_core::parameter::ParamScalar::constant),
-                dt: ::gne_core::parameter::ParamScalar::constant(__gne_game.dt),
-            };
-            match __gne_seed.field {
-                0usize => {
-                    if let ::core::option::Option::Some(__gne_x) = __gne_p
-                        .x0
-                        .get_mut(__gne_seed.index)
-                    {
-                        *__gne_x = ::gne_core::parameter::ParamScalar::seeded(
-                            __gne_x.value(),
-                        );
-                    }
-                }
-                1usize if __gne_seed.index == 0 => {
-                    __gne_p.dt = ::gne_core::parameter::ParamScalar::seeded(
-                        __gne_game.dt,
-                    );
-                }
-                _ => {}
-            }
-            __gne_p
-        }
-    }
     /// `-x + car2.x + v * v / 2.0`
     struct __ElemCar1Minimize0<'a> {
         __gne_game: &'a ThreeCars,
@@ -387,13 +349,20 @@ const _: () = {
         fn eval_param(
             &self,
             __gne_v: &[::gne_core::parameter::ParamDual<1usize>; 1usize],
-            __gne_p: &__GneParams<1usize>,
+            __gne_entry: ::gne_core::game::ParameterEntry,
         ) -> [::gne_core::parameter::ParamDual<1usize>; 1usize] {
             use ::gne_core::num_dual::DualNum as _;
             type D = ::gne_core::parameter::ParamDual<1usize>;
             let __gne_game: &ThreeCars = self.__gne_game;
             let __gne_s1: D = __gne_v[0usize];
-            [-(__gne_s1 * __gne_p.dt + __gne_p.x0[0])]
+            let __gne_p_x0 = ::gne_core::parameter::array::<
+                1usize,
+                _,
+            >(&__gne_game.x0, 0usize, __gne_entry);
+            let __gne_p_dt = ::gne_core::parameter::scalar::<
+                1usize,
+            >(__gne_game.dt, 1usize, __gne_entry);
+            [-(__gne_s1 * __gne_p_dt + __gne_p_x0[0])]
         }
     }
     /// `-x + car1.x + v * v / 2.0`
@@ -441,13 +410,20 @@ const _: () = {
         fn eval_param(
             &self,
             __gne_v: &[::gne_core::parameter::ParamDual<1usize>; 1usize],
-            __gne_p: &__GneParams<1usize>,
+            __gne_entry: ::gne_core::game::ParameterEntry,
         ) -> [::gne_core::parameter::ParamDual<1usize>; 1usize] {
             use ::gne_core::num_dual::DualNum as _;
             type D = ::gne_core::parameter::ParamDual<1usize>;
             let __gne_game: &ThreeCars = self.__gne_game;
             let __gne_s1: D = __gne_v[0usize];
-            [-(__gne_s1 * __gne_p.dt + __gne_p.x0[1])]
+            let __gne_p_x0 = ::gne_core::parameter::array::<
+                1usize,
+                _,
+            >(&__gne_game.x0, 0usize, __gne_entry);
+            let __gne_p_dt = ::gne_core::parameter::scalar::<
+                1usize,
+            >(__gne_game.dt, 1usize, __gne_entry);
+            [-(__gne_s1 * __gne_p_dt + __gne_p_x0[1])]
         }
     }
     /// `-car1.x + car2.x + v * v / 2.0`
@@ -495,13 +471,20 @@ const _: () = {
         fn eval_param(
             &self,
             __gne_v: &[::gne_core::parameter::ParamDual<1usize>; 1usize],
-            __gne_p: &__GneParams<1usize>,
+            __gne_entry: ::gne_core::game::ParameterEntry,
         ) -> [::gne_core::parameter::ParamDual<1usize>; 1usize] {
             use ::gne_core::num_dual::DualNum as _;
             type D = ::gne_core::parameter::ParamDual<1usize>;
             let __gne_game: &ThreeCars = self.__gne_game;
             let __gne_s1: D = __gne_v[0usize];
-            [-(__gne_s1 * __gne_p.dt + __gne_p.x0[2])]
+            let __gne_p_x0 = ::gne_core::parameter::array::<
+                1usize,
+                _,
+            >(&__gne_game.x0, 0usize, __gne_entry);
+            let __gne_p_dt = ::gne_core::parameter::scalar::<
+                1usize,
+            >(__gne_game.dt, 1usize, __gne_entry);
+            [-(__gne_s1 * __gne_p_dt + __gne_p_x0[2])]
         }
     }
     /// `car2.x <= car3.x`
@@ -866,14 +849,13 @@ const _: () = {
                         let __gne_e = __ElemCar1SubjectTo0 {
                             __gne_game: self,
                         };
-                        let __gne_p = __GneParams::<1usize>::new(self, entry);
                         ::gne_core::parameter::evaluate_parameter::<
                             1usize,
                             1usize,
                         >(
                             &x_local[..1usize],
                             x_local.len(),
-                            |__gne_v| __gne_e.eval_param(__gne_v, &__gne_p),
+                            |__gne_v| __gne_e.eval_param(__gne_v, entry),
                             out,
                         )?;
                         return ::core::result::Result::Ok(
@@ -890,14 +872,13 @@ const _: () = {
                         let __gne_e = __ElemCar2SubjectTo0 {
                             __gne_game: self,
                         };
-                        let __gne_p = __GneParams::<1usize>::new(self, entry);
                         ::gne_core::parameter::evaluate_parameter::<
                             1usize,
                             1usize,
                         >(
                             &x_local[..1usize],
                             x_local.len(),
-                            |__gne_v| __gne_e.eval_param(__gne_v, &__gne_p),
+                            |__gne_v| __gne_e.eval_param(__gne_v, entry),
                             out,
                         )?;
                         return ::core::result::Result::Ok(
@@ -914,14 +895,13 @@ const _: () = {
                         let __gne_e = __ElemCar3SubjectTo0 {
                             __gne_game: self,
                         };
-                        let __gne_p = __GneParams::<1usize>::new(self, entry);
                         ::gne_core::parameter::evaluate_parameter::<
                             1usize,
                             1usize,
                         >(
                             &x_local[..1usize],
                             x_local.len(),
-                            |__gne_v| __gne_e.eval_param(__gne_v, &__gne_p),
+                            |__gne_v| __gne_e.eval_param(__gne_v, entry),
                             out,
                         )?;
                         return ::core::result::Result::Ok(

@@ -42,6 +42,7 @@ use nalgebra::{Const, SMatrix, U1};
 use num_dual::{Derivative, DualNum, HyperDualVec};
 
 use crate::element::{ElementOutput, NonFiniteElement};
+use crate::game::ParameterEntry;
 
 /// A hyper-dual number over `K` element variables (`eps1`) and one
 /// parameter (`eps2`): the value, its gradient in the variables, its
@@ -213,6 +214,64 @@ impl<const K: usize> ParamScalar<K> {
     pub fn abs(self) -> Self {
         if self.0.re < 0.0 { -self } else { self }
     }
+}
+
+/// Parameter `field` of [`Game::parameters`](crate::game::Game::parameters)
+/// as an element differentiated in `entry` reads it: `value`, seeded if
+/// `entry` is this scalar.
+///
+/// ```
+/// use gne_core::game::ParameterEntry;
+/// use gne_core::parameter::{scalar, ParamScalar};
+/// let entry = ParameterEntry { field: 1, index: 0 };
+/// assert_eq!(scalar::<2>(3.0, 1, entry), ParamScalar::seeded(3.0));
+/// assert_eq!(scalar::<2>(3.0, 0, entry), ParamScalar::constant(3.0));
+/// ```
+#[inline]
+pub fn scalar<const K: usize>(value: f64, field: usize, entry: ParameterEntry) -> ParamScalar<K> {
+    if entry.field == field && entry.index == 0 {
+        ParamScalar::seeded(value)
+    } else {
+        ParamScalar::constant(value)
+    }
+}
+
+/// As [`scalar`] for an array parameter: entry `entry.index` seeded if
+/// `entry` names this field.
+#[inline]
+pub fn array<const K: usize, const L: usize>(
+    values: &[f64; L],
+    field: usize,
+    entry: ParameterEntry,
+) -> [ParamScalar<K>; L] {
+    let seeded = (entry.field == field).then_some(entry.index);
+    std::array::from_fn(|i| {
+        if seeded == Some(i) {
+            ParamScalar::seeded(values[i])
+        } else {
+            ParamScalar::constant(values[i])
+        }
+    })
+}
+
+/// As [`scalar`] for an array of arrays, its entries numbered row by row
+/// (`[r][c]` is entry `r C + c`).
+#[inline]
+pub fn matrix<const K: usize, const R: usize, const C: usize>(
+    values: &[[f64; C]; R],
+    field: usize,
+    entry: ParameterEntry,
+) -> [[ParamScalar<K>; C]; R] {
+    let seeded = (entry.field == field).then_some(entry.index);
+    std::array::from_fn(|r| {
+        std::array::from_fn(|c| {
+            if seeded == Some(r * C + c) {
+                ParamScalar::seeded(values[r][c])
+            } else {
+                ParamScalar::constant(values[r][c])
+            }
+        })
+    })
 }
 
 /// Evaluates `f`, an element's expression over its first `N` variables with

@@ -56,13 +56,14 @@ pub fn element_structs(game: &Game) -> TokenStream {
         // The same body over `ParamDual`s with parameters exchanged, see
         // `super::parameters`; `n` dual variables (the nonlinear ones).
         let param_eval = super::parameters::param_body(t).map(|param_body| {
+            let locals = super::parameters::param_locals(game, t);
             quote! {
                 impl #sname<'_> {
                     #[inline]
                     fn eval_param(
                         &self,
                         __gne_v: &[::gne_core::parameter::ParamDual<#n>; #n],
-                        __gne_p: &__GneParams<#n>,
+                        __gne_entry: ::gne_core::game::ParameterEntry,
                     ) -> [::gne_core::parameter::ParamDual<#n>; #m] {
                         // As the generic `eval`'s bound would: the methods of dual numbers.
                         use ::gne_core::num_dual::DualNum as _;
@@ -70,6 +71,7 @@ pub fn element_structs(game: &Game) -> TokenStream {
                         let __gne_game: &#name = self.__gne_game;
                         #(let #vars: usize = self.#vars;)*
                         #(#bindings)*
+                        #locals
                         #param_body
                     }
                 }

@@ -32,7 +32,6 @@ pub fn generate(game: &Game) -> TokenStream {
     let helpers = helpers::helpers(game);
     let layout = layout::layout(game);
     let elements = eval::element_structs(game);
-    let params = parameters::params_struct(game);
     let game_impl = structure::game_impl(game);
     let inherent = profile::inherent_impl(game);
     quote! {
@@ -44,7 +43,6 @@ pub fn generate(game: &Game) -> TokenStream {
         const _: () = {
             #helpers
             #layout
-            #params
             #elements
             #game_impl
             #inherent

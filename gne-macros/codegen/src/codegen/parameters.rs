@@ -1,15 +1,15 @@
-//! Derivatives in the game's parameters (`gne_core::parameter`): the
-//! differentiable parameters (`f64`, `[f64; n]`) as dual numbers, each
-//! element's expression once more with its parameter reads exchanged for
-//! them (`eval_param`), and the `Game` methods that list, read, set and
+//! Derivatives in the game's parameters (`gne_core::parameter`): each
+//! element's expression once more with the differentiable parameters it
+//! reads (`f64`, `[f64; n]`, `[[f64; n]; m]`) as dual numbers
+//! (`eval_param`), and the `Game` methods that list, read, set and
 //! differentiate in them.
 //!
 //! The exchanged expression is the element's own body with
-//! `__gne_game.p` replaced by `__gne_p.p` for the parameters it reads in
-//! arithmetic: a `ParamScalar` takes the place of the `f64` everywhere the
-//! body can hold one, so nothing else about the body changes. Parameters
-//! read inside calls or casts are left as they are, and differentiating in
-//! them reports `ParameterRead::Opaque`.
+//! `__gne_game.p` replaced by a local `__gne_p_p` for the parameters it
+//! reads in arithmetic: a `ParamScalar` takes the place of the `f64`
+//! everywhere the body can hold one, so nothing else about the body
+//! changes. Parameters read inside calls or casts are left as they are,
+//! and differentiating in them reports `ParameterRead::Opaque`.
 
 use proc_macro2::{TokenStream, TokenTree};
 use quote::quote;
@@ -21,82 +21,35 @@ pub fn diff_params(game: &Game) -> Vec<&Param> {
     game.params.iter().filter(|p| p.diff.is_some()).collect()
 }
 
-/// `__GneParams<K>`: every differentiable parameter as a `ParamScalar<K>`,
-/// the seeded entry carrying the parameter direction.
-pub fn params_struct(game: &Game) -> TokenStream {
-    let params = diff_params(game);
-    if params.is_empty() {
-        return quote!();
-    }
-    let name = &game.name;
-    let fields = params.iter().map(|p| {
-        let id = &p.name;
-        match p.diff.as_ref().expect("differentiable") {
-            DiffParam::Scalar => quote!(#id: ::gne_core::parameter::ParamScalar<K>),
-            DiffParam::Array(len) => quote!(#id: [::gne_core::parameter::ParamScalar<K>; #len]),
-            DiffParam::Matrix(rows, cols) => {
-                quote!(#id: [[::gne_core::parameter::ParamScalar<K>; #cols]; #rows])
-            }
-        }
-    });
-    let inits = params.iter().map(|p| {
-        let id = &p.name;
-        match p.diff.as_ref().expect("differentiable") {
-            DiffParam::Scalar => {
-                quote!(#id: ::gne_core::parameter::ParamScalar::constant(__gne_game.#id))
-            }
-            DiffParam::Array(_) => {
-                quote!(#id: __gne_game.#id.map(::gne_core::parameter::ParamScalar::constant))
-            }
-            DiffParam::Matrix(..) => quote! {
-                #id: __gne_game.#id.map(|__gne_r| __gne_r.map(::gne_core::parameter::ParamScalar::constant))
-            },
-        }
-    });
-    let seeds = params.iter().enumerate().map(|(f, p)| {
-        let id = &p.name;
-        match p.diff.as_ref().expect("differentiable") {
-            DiffParam::Scalar => quote! {
-                #f if __gne_seed.index == 0 => {
-                    __gne_p.#id = ::gne_core::parameter::ParamScalar::seeded(__gne_game.#id);
-                }
-            },
-            DiffParam::Array(_) | DiffParam::Matrix(..) => {
-                let entries = flattened(quote!(__gne_p.#id), p, true);
-                quote! {
-                    #f => {
-                        if let ::core::option::Option::Some(__gne_x) = #entries.get_mut(__gne_seed.index) {
-                            *__gne_x = ::gne_core::parameter::ParamScalar::seeded(__gne_x.value());
-                        }
-                    }
-                }
-            }
-        }
-    });
-    quote! {
-        /// The differentiable parameters as dual numbers over `K` element
-        /// variables and one parameter direction.
-        struct __GneParams<const K: usize> {
-            #(#fields,)*
-        }
+/// `let __gne_p_<name> = ..;` for each parameter `t` reads in arithmetic:
+/// its value as `ParamScalar`s over the element's `n` dual variables,
+/// seeded where `__gne_entry` names it (only what the element reads is
+/// built).
+pub fn param_locals(game: &Game, t: &ElementTemplate) -> TokenStream {
+    let n = t.nonlinear_vars();
+    let locals = diff_params(game)
+        .into_iter()
+        .enumerate()
+        .filter(|(_, p)| t.param_use.reads.iter().any(|r| p.name == r))
+        .map(|(f, p)| {
+            let (id, local) = (&p.name, local_name(&p.name.to_string()));
+            let read = match p.diff.as_ref().expect("differentiable") {
+                DiffParam::Scalar => quote!(scalar::<#n>(__gne_game.#id, #f, __gne_entry)),
+                DiffParam::Array => quote!(array::<#n, _>(&__gne_game.#id, #f, __gne_entry)),
+                DiffParam::Matrix => quote!(matrix::<#n, _, _>(&__gne_game.#id, #f, __gne_entry)),
+            };
+            quote!(let #local = ::gne_core::parameter::#read;)
+        });
+    quote!(#(#locals)*)
+}
 
-        impl<const K: usize> __GneParams<K> {
-            /// The parameters of `__gne_game`, entry `__gne_seed` seeded
-            /// (an entry out of range seeds nothing).
-            fn new(__gne_game: &#name, __gne_seed: ::gne_core::game::ParameterEntry) -> Self {
-                let mut __gne_p = __GneParams { #(#inits,)* };
-                match __gne_seed.field {
-                    #(#seeds)*
-                    _ => {}
-                }
-                __gne_p
-            }
-        }
-    }
+/// The local that holds parameter `name` in `eval_param`.
+fn local_name(name: &str) -> proc_macro2::Ident {
+    proc_macro2::Ident::new(&format!("__gne_p_{name}"), proc_macro2::Span::call_site())
 }
 
 /// The body of `t` with the parameters it reads in arithmetic read from
-/// `__gne_p`; `None` if it reads none.
+/// the locals of [`param_locals`]; `None` if it reads none.
 pub fn param_body(t: &ElementTemplate) -> Option<TokenStream> {
     if t.param_use.reads.is_empty() {
         return None;
@@ -104,12 +57,13 @@ pub fn param_body(t: &ElementTemplate) -> Option<TokenStream> {
     Some(exchange(t.body.clone(), &t.param_use.reads))
 }
 
-/// `__gne_game . p` to `__gne_p . p` for `p` in `reads`, in nested groups too.
+/// `__gne_game . p` to `__gne_p_p` for `p` in `reads`, in nested groups too.
 fn exchange(tokens: TokenStream, reads: &[String]) -> TokenStream {
     let trees: Vec<TokenTree> = tokens.into_iter().collect();
     let mut out = Vec::with_capacity(trees.len());
-    for (i, tree) in trees.iter().enumerate() {
-        match tree {
+    let mut i = 0;
+    while i < trees.len() {
+        match &trees[i] {
             TokenTree::Group(g) => {
                 let mut group = proc_macro2::Group::new(g.delimiter(), exchange(g.stream(), reads));
                 group.set_span(g.span());
@@ -117,16 +71,22 @@ fn exchange(tokens: TokenStream, reads: &[String]) -> TokenStream {
             }
             TokenTree::Ident(id)
                 if id == "__gne_game"
-                    && matches!(trees.get(i + 1), Some(TokenTree::Punct(p)) if p.as_char() == '.')
-                    && matches!(trees.get(i + 2), Some(TokenTree::Ident(f)) if reads.iter().any(|r| f == r)) =>
+                    && matches!(trees.get(i + 1), Some(TokenTree::Punct(p)) if p.as_char() == '.') =>
             {
-                out.push(TokenTree::Ident(proc_macro2::Ident::new(
-                    "__gne_p",
-                    id.span(),
-                )));
+                match trees.get(i + 2) {
+                    Some(TokenTree::Ident(f)) if reads.iter().any(|r| f == r) => {
+                        let mut local = local_name(&f.to_string());
+                        local.set_span(f.span());
+                        out.push(TokenTree::Ident(local));
+                        i += 3;
+                        continue;
+                    }
+                    _ => out.push(trees[i].clone()),
+                }
             }
             t => out.push(t.clone()),
         }
+        i += 1;
     }
     out.into_iter().collect()
 }
@@ -151,11 +111,10 @@ pub fn parameter_arm(game: &Game, t: &ElementTemplate, construct: TokenStream) -
         quote! {
             if [#(#reads),*].contains(&entry.field) {
                 let __gne_e = #construct;
-                let __gne_p = __GneParams::<#n>::new(self, entry);
                 ::gne_core::parameter::evaluate_parameter::<#n, #m>(
                     &x_local[..#n],
                     x_local.len(),
-                    |__gne_v| __gne_e.eval_param(__gne_v, &__gne_p),
+                    |__gne_v| __gne_e.eval_param(__gne_v, entry),
                     out,
                 )?;
                 return ::core::result::Result::Ok(::gne_core::game::ParameterRead::Read);
@@ -198,7 +157,7 @@ pub fn parameter_methods(game: &Game) -> TokenStream {
         let (id, text, penalty, in_bounds) = (&p.name, p.name.to_string(), weighted(p), bounded(p));
         let len = match p.diff.as_ref().expect("differentiable") {
             DiffParam::Scalar => quote!(1),
-            DiffParam::Array(_) | DiffParam::Matrix(..) => {
+            DiffParam::Array | DiffParam::Matrix => {
                 let entries = flattened(quote!(self.#id), p, false);
                 quote!(#entries.len())
             }
@@ -215,7 +174,7 @@ pub fn parameter_methods(game: &Game) -> TokenStream {
             DiffParam::Scalar => {
                 quote!(#f if entry.index == 0 => ::core::option::Option::Some(self.#id),)
             }
-            DiffParam::Array(_) | DiffParam::Matrix(..) => {
+            DiffParam::Array | DiffParam::Matrix => {
                 let entries = flattened(quote!(self.#id), p, false);
                 quote!(#f => #entries.get(entry.index).copied(),)
             }
@@ -225,7 +184,7 @@ pub fn parameter_methods(game: &Game) -> TokenStream {
         let id = &p.name;
         match p.diff.as_ref().expect("differentiable") {
             DiffParam::Scalar => quote!(#f if entry.index == 0 => { self.#id = value; true }),
-            DiffParam::Array(_) | DiffParam::Matrix(..) => {
+            DiffParam::Array | DiffParam::Matrix => {
                 let entries = flattened(quote!(self.#id), p, true);
                 quote! {
                 #f => match #entries.get_mut(entry.index) {
@@ -261,8 +220,8 @@ pub fn parameter_methods(game: &Game) -> TokenStream {
 /// slice, row by row (`ParameterEntry::index` numbers them so).
 fn flattened(place: TokenStream, p: &Param, mutable: bool) -> TokenStream {
     match (p.diff.as_ref(), mutable) {
-        (Some(DiffParam::Matrix(..)), false) => quote!(#place.as_flattened()),
-        (Some(DiffParam::Matrix(..)), true) => quote!(#place.as_flattened_mut()),
+        (Some(DiffParam::Matrix), false) => quote!(#place.as_flattened()),
+        (Some(DiffParam::Matrix), true) => quote!(#place.as_flattened_mut()),
         _ => place,
     }
 }

@@ -21,7 +21,7 @@ pub use lower::lower;
 pub use scope::Env;
 
 use proc_macro2::TokenStream;
-use syn::{Attribute, Expr, Ident, Type, Visibility};
+use syn::{Attribute, Ident, Type, Visibility};
 
 /// A validated game.
 pub struct Game {
@@ -55,7 +55,7 @@ pub struct Param {
     /// What the macro knows about the type.
     pub kind: ValueKind,
     /// Whether elements can be differentiated in it: an `f64`, or an array
-    /// or array of arrays of them (with the lengths' expressions).
+    /// or array of arrays of them.
     pub diff: Option<DiffParam>,
 }
 
@@ -65,10 +65,10 @@ pub struct Param {
 pub enum DiffParam {
     /// `f64`.
     Scalar,
-    /// `[f64; len]`.
-    Array(Expr),
-    /// `[[f64; cols]; rows]`, its entries numbered row by row.
-    Matrix(Expr, Expr),
+    /// `[f64; n]`.
+    Array,
+    /// `[[f64; n]; m]`, its entries numbered row by row.
+    Matrix,
 }
 
 impl DiffParam {
@@ -78,11 +78,9 @@ impl DiffParam {
             |t: &Type| matches!(t, Type::Path(p) if p.qself.is_none() && p.path.is_ident("f64"));
         match ty {
             t if is_f64(t) => Some(DiffParam::Scalar),
-            Type::Array(a) if is_f64(&a.elem) => Some(DiffParam::Array(a.len.clone())),
+            Type::Array(a) if is_f64(&a.elem) => Some(DiffParam::Array),
             Type::Array(a) => match &*a.elem {
-                Type::Array(r) if is_f64(&r.elem) => {
-                    Some(DiffParam::Matrix(a.len.clone(), r.len.clone()))
-                }
+                Type::Array(r) if is_f64(&r.elem) => Some(DiffParam::Matrix),
                 _ => None,
             },
             Type::Paren(p) => DiffParam::of_type(&p.elem),
