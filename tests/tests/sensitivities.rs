@@ -515,10 +515,15 @@ mod exact_parameters {
     }
 
     game! {
-        /// `s` reaches a user's function in one term; `r` only arithmetic.
+        /// `s` reaches a user's function in one term, `g` an `if`; `r` only
+        /// arithmetic.
         struct Opaque {
-            params { s: f64, r: f64 }
+            params { s: f64, r: f64, g: f64 }
             player p { var x; minimize scaled(x, s) * x + (x - r) * (x - r); }
+            player q {
+                var y;
+                minimize (y - 1.0) * (y - 1.0) + if g > 0.0 { y * g } else { y * 0.0 };
+            }
         }
     }
 
@@ -663,7 +668,11 @@ mod exact_parameters {
     #[test]
     fn parameters_the_elements_cannot_follow_are_refused_with_the_reason() {
         use gne_core::game::GameError;
-        let mut solver = GameSolver::new(Opaque { s: 0.5, r: 1.0 });
+        let mut solver = GameSolver::new(Opaque {
+            s: 0.5,
+            r: 1.0,
+            g: 0.5,
+        });
         let w = SharedWeights::normalized(solver.structure().unwrap());
         let eq = solver.solve(&w, Start::Cold).unwrap();
         let mut sens = solver
@@ -677,6 +686,9 @@ mod exact_parameters {
             "{err:?}"
         );
         assert!(err.to_string().contains("p.minimize[0]"), "{err}");
+        // Inside an `if` the generated code does not follow it either.
+        let err = sens.parameter_entry("g", 0).unwrap_err();
+        assert!(err.to_string().contains("q.minimize[0]"), "{err}");
         // The differences of F still work: dx/ds = -r / (1 + s)^2.
         let d = sens.parameter(0.5, |g, v| g.s = v).unwrap();
         assert!((d.dx[0] + 1.0 / 2.25).abs() < 1e-8, "{}", d.dx[0]);
