@@ -69,17 +69,23 @@ fn shifted_instance(
 fn cold(c: &mut Criterion) {
     let mut group = c.benchmark_group("racing");
     for n in [10, 20, 40, 80] {
-        let (mut solver, weights, rollout) = instance(n);
-        let check = solver
-            .solve(&weights, Start::Primal(&rollout))
-            .expect("solve");
-        assert!(check.is_solved(), "N = {n}: {:?}", check.report.status);
+        // Built on first use, so that a filter that skips this horizon
+        // skips its solves too (they would show in a profile of another).
+        let mut built = None;
         group.bench_function(
             BenchmarkId::from_parameter(format!("straight_n{n}_cold")),
             |b| {
+                let (solver, weights, rollout) = built.get_or_insert_with(|| {
+                    let (mut solver, weights, rollout) = instance(n);
+                    let check = solver
+                        .solve(&weights, Start::Primal(&rollout))
+                        .expect("solve");
+                    assert!(check.is_solved(), "N = {n}: {:?}", check.report.status);
+                    (solver, weights, rollout)
+                });
                 b.iter(|| {
                     solver
-                        .solve(&weights, Start::Primal(&rollout))
+                        .solve(weights, Start::Primal(rollout))
                         .expect("solve")
                 })
             },
