@@ -528,6 +528,26 @@ mod exact_parameters {
     }
 
     game! {
+        /// A parameter whose name is a keyword.
+        struct Raw {
+            params { r#type: f64 }
+            player p { var x; minimize (x - r#type) * (x - r#type) * 2.0; }
+        }
+    }
+
+    /// The derivative goes by the field's name without `r#`.
+    #[test]
+    fn a_raw_identifier_parameter_is_differentiated_by_its_name() {
+        let mut solver = GameSolver::new(Raw { r#type: 0.7 });
+        let w = SharedWeights::normalized(solver.structure().unwrap());
+        let eq = solver.solve(&w, Start::Cold).unwrap();
+        let mut sens = solver
+            .sensitivities(&eq, &SensitivitySettings::default())
+            .unwrap();
+        assert!((sens.parameter_entry("type", 0).unwrap().dx[0] - 1.0).abs() < 1e-12);
+    }
+
+    game! {
         /// Box bounds that read a parameter, one active for each player.
         struct Capped {
             params { cap: [f64; 2], w: f64 }

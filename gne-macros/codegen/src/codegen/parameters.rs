@@ -32,7 +32,7 @@ pub fn param_locals(game: &Game, t: &ElementTemplate) -> TokenStream {
         .enumerate()
         .filter(|(_, p)| t.param_use.reads.iter().any(|r| p.name == r))
         .map(|(f, p)| {
-            let (id, local) = (&p.name, local_name(&p.name.to_string()));
+            let (id, local) = (&p.name, local_name(&p.name));
             let read = match p.diff.as_ref().expect("differentiable") {
                 DiffParam::Scalar => quote!(scalar::<#n>(__gne_game.#id, #f, __gne_entry)),
                 DiffParam::Array => quote!(array::<#n, _>(&__gne_game.#id, #f, __gne_entry)),
@@ -44,8 +44,10 @@ pub fn param_locals(game: &Game, t: &ElementTemplate) -> TokenStream {
 }
 
 /// The local that holds parameter `name` in `eval_param`.
-fn local_name(name: &str) -> proc_macro2::Ident {
-    proc_macro2::Ident::new(&format!("__gne_p_{name}"), proc_macro2::Span::call_site())
+fn local_name(name: &proc_macro2::Ident) -> proc_macro2::Ident {
+    // `r#type` would make an invalid identifier.
+    let name = syn::ext::IdentExt::unraw(name);
+    proc_macro2::Ident::new(&format!("__gne_p_{name}"), name.span())
 }
 
 /// The body of `t` with the parameters it reads in arithmetic read from
@@ -75,7 +77,7 @@ fn exchange(tokens: TokenStream, reads: &[String]) -> TokenStream {
             {
                 match trees.get(i + 2) {
                     Some(TokenTree::Ident(f)) if reads.iter().any(|r| f == r) => {
-                        let mut local = local_name(&f.to_string());
+                        let mut local = local_name(f);
                         local.set_span(f.span());
                         out.push(TokenTree::Ident(local));
                         i += 3;
@@ -154,7 +156,8 @@ pub fn parameter_methods(game: &Game) -> TokenStream {
             .any(|b| b.params.iter().any(|n| p.name == n))
     };
     let infos = params.iter().map(|p| {
-        let (id, text, penalty, in_bounds) = (&p.name, p.name.to_string(), weighted(p), bounded(p));
+        let (id, penalty, in_bounds) = (&p.name, weighted(p), bounded(p));
+        let text = syn::ext::IdentExt::unraw(&p.name).to_string();
         let len = match p.diff.as_ref().expect("differentiable") {
             DiffParam::Scalar => quote!(1),
             DiffParam::Array | DiffParam::Matrix => {
