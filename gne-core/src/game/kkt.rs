@@ -670,6 +670,14 @@ impl<K: Clone> KktAssembly<K> {
         Ok(())
     }
 
+    /// Copies the primal part of `z` into `x_full`.
+    fn load_primal(&mut self, z: &[f64]) {
+        for (zi, &zv) in z[self.layout.primal_range()].iter().enumerate() {
+            let v = self.layout.var_of_z(zi).expect("primal entry");
+            self.x_full[v] = zv;
+        }
+    }
+
     fn assemble<G: Game<Key = K>>(
         &mut self,
         game: &G,
@@ -677,10 +685,7 @@ impl<K: Clone> KktAssembly<K> {
         f: &mut [f64],
         mut jac: Option<&mut [f64]>,
     ) {
-        for (zi, &zv) in z[self.layout.primal_range()].iter().enumerate() {
-            let v = self.layout.var_of_z(zi).expect("primal entry");
-            self.x_full[v] = zv;
-        }
+        self.load_primal(z);
         f.fill(0.0);
         if let Some(j) = jac.as_deref_mut() {
             j.fill(0.0);
@@ -769,24 +774,32 @@ impl<K: Clone> KktAssembly<K> {
         df: &mut [f64],
         dcost: &mut [f64],
     ) -> Result<(), GameError> {
-        for (zi, &zv) in z[self.layout.primal_range()].iter().enumerate() {
-            let v = self.layout.var_of_z(zi).expect("primal entry");
-            self.x_full[v] = zv;
-        }
+        self.load_primal(z);
         df.fill(0.0);
         dcost.fill(0.0);
-        for p in 0..self.plans.len() {
-            let plan = &self.plans[p];
-            let k = plan.vars.len();
-            for (b, &v) in plan.vars.iter().enumerate() {
-                self.x_local[b] = self.x_full[v];
+        // One element's derivative in the parameter, at `x_full`, into `out`.
+        let eval = |game: &G,
+                    x_full: &[f64],
+                    x_local: &mut [f64],
+                    out: &mut ElementOutput,
+                    (key, vars, element): (&K, &[usize], usize)| {
+            for (b, &v) in vars.iter().enumerate() {
+                x_local[b] = x_full[v];
             }
-            let read = game
-                .eval_element_parameter(&plan.key, &self.x_local[..k], entry, &mut self.out)
+            game.eval_element_parameter(key, &x_local[..vars.len()], entry, out)
                 .map_err(|e| GameError::NonFiniteElement {
-                    label: self.labels[plan.element].clone(),
+                    label: self.labels[element].clone(),
                     output: e.output,
-                })?;
+                })
+        };
+        for plan in &self.plans {
+            let read = eval(
+                game,
+                &self.x_full,
+                &mut self.x_local,
+                &mut self.out,
+                (&plan.key, &plan.vars, plan.element),
+            )?;
             let reason = match read {
                 ParameterRead::NotRead => continue,
                 ParameterRead::Read => {
@@ -808,16 +821,13 @@ impl<K: Clone> KktAssembly<K> {
             });
         }
         for term in &self.costs {
-            for (b, &v) in term.vars.iter().enumerate() {
-                self.x_local[b] = self.x_full[v];
-            }
-            let k = term.vars.len();
-            let read = game
-                .eval_element_parameter(&term.key, &self.x_local[..k], entry, &mut self.out)
-                .map_err(|e| GameError::NonFiniteElement {
-                    label: self.labels[term.element].clone(),
-                    output: e.output,
-                })?;
+            let read = eval(
+                game,
+                &self.x_full,
+                &mut self.x_local,
+                &mut self.out,
+                (&term.key, &term.vars, term.element),
+            )?;
             if read == ParameterRead::Read {
                 dcost[term.player] += self.out.value(0);
             }
