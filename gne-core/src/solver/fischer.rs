@@ -51,6 +51,20 @@ impl BoundKind {
     }
 }
 
+/// `sqrt(a^2 + b^2)`. The squares are summed directly when that sum can
+/// neither overflow nor lose digits to underflow (every racing row), and
+/// `f64::hypot` is called otherwise, so infinities and NaN behave as there.
+/// `hypot` alone was 3-5% of a racing solve.
+#[inline]
+fn norm2d(a: f64, b: f64) -> f64 {
+    let sum = a * a + b * b;
+    if sum > 1e-290 && sum < 1e290 {
+        sum.sqrt()
+    } else {
+        a.hypot(b)
+    }
+}
+
 /// The (penalized) Fischer-Burmeister function in the positive convention:
 /// `lambda (a + b - sqrt(a^2 + b^2)) + (1 - lambda) max(a, 0) max(b, 0)`.
 #[derive(Debug, Clone, Copy)]
@@ -63,7 +77,7 @@ impl NcpFunction {
     /// `a + b - r = 2ab / (a + b + r)`.
     #[inline]
     pub(crate) fn value(self, a: f64, b: f64) -> f64 {
-        let r = a.hypot(b);
+        let r = norm2d(a, b);
         let s = a + b;
         let fb = if s > 0.0 {
             2.0 * a * b / (s + r)
@@ -81,7 +95,7 @@ impl NcpFunction {
     /// penalty's nonnegative part); `None` at the kink `a = b = 0`.
     #[inline]
     pub(crate) fn partials(self, a: f64, b: f64) -> Option<(f64, f64)> {
-        let r = a.hypot(b);
+        let r = norm2d(a, b);
         if r == 0.0 {
             return None;
         }
@@ -99,7 +113,7 @@ impl NcpFunction {
     /// symmetric element `1 - 1/sqrt(2)`.
     #[inline]
     pub(crate) fn directional_partials(self, da: f64, db: f64) -> (f64, f64) {
-        let s = da.hypot(db);
+        let s = norm2d(da, db);
         let (pa, pb) = if s > 0.0 && s.is_finite() {
             (1.0 - da / s, 1.0 - db / s)
         } else {
@@ -394,6 +408,26 @@ mod tests {
     use super::*;
 
     const FB: NcpFunction = NcpFunction { lambda: 1.0 };
+
+    #[test]
+    fn norm2d_agrees_with_hypot_at_every_scale() {
+        let scales = [1e-300, 1e-160, 1e-20, 1e-3, 1.0, 7.5, 1e20, 1e160, 1e300];
+        for &x in &scales {
+            for &y in &scales {
+                for (a, b) in [(x, y), (-x, y), (x, -0.3 * y), (0.0, y)] {
+                    let (fast, exact) = (norm2d(a, b), a.hypot(b));
+                    assert!(
+                        (fast - exact).abs() <= 4.0 * f64::EPSILON * exact,
+                        "norm2d({a:e}, {b:e}) = {fast:e}, hypot {exact:e}"
+                    );
+                }
+            }
+        }
+        assert_eq!(norm2d(0.0, 0.0), 0.0);
+        assert_eq!(norm2d(f64::INFINITY, f64::NAN), f64::INFINITY);
+        assert!(norm2d(1.0, f64::NAN).is_nan());
+        assert_eq!(norm2d(f64::MAX, f64::MAX), f64::MAX.hypot(f64::MAX));
+    }
 
     #[test]
     fn value_is_zero_exactly_on_complementary_pairs() {
