@@ -151,23 +151,27 @@ impl GameController {
         };
         let game = self.exact.game();
         let rollout = zero_input_rollout(game)?;
-        let warm = match &self.plan {
+        let shifted_plan = match &self.plan {
             Some(plan) => {
                 let mut x = plan.clone();
                 shift_primal(game, &mut x)?;
-                x
+                Some(x)
             }
-            None => rollout.clone(),
+            None => None,
         };
         // The exact game from the shifted plan (with its multipliers when it
         // was an equilibrium), then from the plan alone, then from the
         // zero-input rollout: a Newton method that fails from one start
-        // often converges from another.
+        // often converges from another. Without a plan (the first period)
+        // the rollout is the only start: it used to be tried twice, the
+        // second time repeating the first attempt's iterations.
         let mut exact_starts = Vec::with_capacity(3);
         if let Some(z) = full.as_deref() {
             exact_starts.push(Start::Full(z));
         }
-        exact_starts.push(Start::Primal(&warm));
+        if let Some(x) = shifted_plan.as_deref() {
+            exact_starts.push(Start::Primal(x));
+        }
         exact_starts.push(Start::Primal(&rollout));
         // The solver's own restarts (`SolverSettings::restarts`) only on the
         // last start of each game: the other starts are cheaper alternatives,
@@ -189,16 +193,22 @@ impl GameController {
             }
         }
         let normalized = SharedWeights::normalized(self.relaxed.structure()?);
-        for (k, start) in [&warm, &rollout].into_iter().enumerate() {
-            set_restarts(&mut self.relaxed, k == 1);
+        let relaxed_starts: Vec<&[f64]> = shifted_plan
+            .iter()
+            .map(Vec::as_slice)
+            .chain([rollout.as_slice()])
+            .collect();
+        let last = relaxed_starts.len() - 1;
+        for (k, start) in relaxed_starts.into_iter().enumerate() {
+            set_restarts(&mut self.relaxed, k == last);
             let relaxed = self.relaxed.solve(&normalized, Start::Primal(start))?;
             if relaxed.is_solved() {
                 self.plan = Some(relaxed.x);
                 return Ok(SolveOutcome::Relaxed);
             }
         }
-        if self.plan.is_some() {
-            self.plan = Some(warm);
+        if let Some(x) = shifted_plan {
+            self.plan = Some(x);
         }
         Ok(SolveOutcome::Failed)
     }
