@@ -167,12 +167,18 @@ fn harker_derivatives_agree_with_finite_differences() {
 }
 
 /// Harker's game with weight 2 on player 2 from the corner `(10, 5)` and
-/// near it: the merit is flat there and the line search only creeps. The
-/// first attempt must end early and say so (`Stalled`), not burn its
-/// iteration budget or claim a solution; a restart (and a cold start) then
-/// finds the only equilibrium, `(5, 9)`.
+/// near it: the merit has a plateau there (about `7.3e-3`, not a
+/// solution) and Newton wanders over it with steps of `1e-4..0.5`. The
+/// first attempt must not claim a solution; a restart (and a cold start)
+/// then finds the only equilibrium, `(5, 9)`.
+///
+/// Whether the short-step stall test ends the wandering attempt before its
+/// iteration limit depends on rounding (with libm's `hypot` in the
+/// Fischer-Burmeister norm it stalled at iteration 91; with `sqrt(a^2 +
+/// b^2)` it runs to 100), so that is not asserted. What ends such an
+/// attempt early by design is the progress watchdog, tested below.
 #[test]
-fn harker_from_the_corner_stalls_then_restarts_to_the_equilibrium() {
+fn harker_from_the_corner_fails_then_restarts_to_the_equilibrium() {
     use gne_core::game::{GameSolver, SharedWeights, Start};
     use gne_core::solver::SolveStatus;
     let mut solver = GameSolver::new(Harker { capacity: 15.0 });
@@ -184,15 +190,23 @@ fn harker_from_the_corner_stalls_then_restarts_to_the_equilibrium() {
         assert!(solved.is_solved(), "from {start:?}: {attempts:?}");
         assert!((solved.x[0] - 5.0).abs() < 1e-6 && (solved.x[1] - 9.0).abs() < 1e-6);
         assert!(attempts.len() >= 2);
-        assert!(attempts[0].status != SolveStatus::Solved && attempts[0].iterations < 100);
+        assert_ne!(attempts[0].status, SolveStatus::Solved);
+        assert!(attempts[0].residual > 0.1, "{attempts:?}");
     }
-    // Without restarts the first attempt is the answer.
+    // Without restarts the first attempt is the answer, and it says it
+    // failed. With the progress watchdog on, it ends as soon as the best
+    // residual stops halving over 20 iterations, long before the limit.
     solver.settings_mut().solver.restarts.clear();
     let stuck = solver.solve(&weights, Start::Primal(&[10.0, 5.0])).unwrap();
-    assert_eq!(stuck.report.status, SolveStatus::Stalled);
-    assert!(stuck.report.iterations < 100);
+    assert!(!stuck.is_solved());
     assert!(stuck.report.residual > 0.1);
     assert_eq!(stuck.report.attempts.len(), 1);
+    solver.settings_mut().solver.progress_iterations = 20;
+    let watched = solver.solve(&weights, Start::Primal(&[10.0, 5.0])).unwrap();
+    assert_eq!(watched.report.status, SolveStatus::Stalled);
+    assert!(watched.report.iterations < 50, "{:?}", watched.report.attempts);
+    assert!(watched.report.residual > 0.1);
+    solver.settings_mut().solver.progress_iterations = 0;
     let cold = solver.solve(&weights, Start::Cold).unwrap();
     assert!(cold.is_solved());
     assert!((cold.x[0] - 5.0).abs() < 1e-6 && (cold.x[1] - 9.0).abs() < 1e-6);
