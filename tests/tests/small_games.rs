@@ -204,7 +204,11 @@ fn harker_from_the_corner_fails_then_restarts_to_the_equilibrium() {
     solver.settings_mut().solver.progress_iterations = 20;
     let watched = solver.solve(&weights, Start::Primal(&[10.0, 5.0])).unwrap();
     assert_eq!(watched.report.status, SolveStatus::Stalled);
-    assert!(watched.report.iterations < 50, "{:?}", watched.report.attempts);
+    assert!(
+        watched.report.iterations < 50,
+        "{:?}",
+        watched.report.attempts
+    );
     assert!(watched.report.residual > 0.1);
     solver.settings_mut().solver.progress_iterations = 0;
     let cold = solver.solve(&weights, Start::Cold).unwrap();
