@@ -204,6 +204,33 @@ impl Bounds {
     }
 }
 
+/// A lower bound of the merit `|Phi(z)|^2 / 2` from the bounds alone,
+/// whatever `F(z)` is: a row is at least as far from zero as `z_i` is from
+/// its box, times `lambda` (times `lambda^2 (2 - sqrt 2)` above the upper
+/// bound of a two-sided box). Both follow from `fb(a, b) <= min(a, b)`, and
+/// `fb(a, b) >= (2 - sqrt 2) min(a, b)` for `a, b > 0`. Computed with a
+/// relative margin of `1e-6` for rounding; NaN for a NaN `z`.
+pub(crate) fn merit_floor(ncp: NcpFunction, bounds: &Bounds, z: &[f64]) -> f64 {
+    let one_sided = ncp.lambda * (1.0 - 1e-6);
+    let two_sided_upper = one_sided * ncp.lambda * (2.0 - std::f64::consts::SQRT_2);
+    let mut sum = 0.0;
+    for (i, &zi) in z.iter().enumerate() {
+        let (l, u) = (bounds.lower[i], bounds.upper[i]);
+        let v = match bounds.kinds[i] {
+            BoundKind::Free => 0.0,
+            BoundKind::Lower => one_sided * (l - zi).max(0.0),
+            BoundKind::Upper => one_sided * (zi - u).max(0.0),
+            BoundKind::Both if zi < l => one_sided * (l - zi),
+            BoundKind::Both if zi > u => two_sided_upper * (zi - u),
+            BoundKind::Both => 0.0,
+            BoundKind::Fixed => (1.0 - 1e-6) * (zi - l).abs(),
+        };
+        // `max(0.0)` and the comparisons above would hide a NaN entry.
+        sum += if zi.is_nan() { f64::NAN } else { v * v };
+    }
+    0.5 * sum
+}
+
 /// Writes `Phi(z)` (positive convention) into `phi`; returns the merit
 /// `|Phi|^2 / 2` (non-finite if `f` is).
 pub(crate) fn evaluate_phi(
@@ -460,5 +487,51 @@ mod tests {
             }
         }
         assert!(FB.partials(0.0, 0.0).is_none());
+    }
+
+    /// The floor is below the merit for every `F`, and tight where it
+    /// should be: a point far outside its box has a merit of about the
+    /// squared distance whatever `F` is.
+    #[test]
+    fn merit_floor_bounds_the_merit_from_below() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let inf = f64::INFINITY;
+        let boxes = [
+            (-inf, inf),
+            (0.0, inf),
+            (-inf, 1.0),
+            (-1.0, 2.0),
+            (0.5, 0.5),
+        ];
+        let n = 5;
+        let mut bounds = Bounds::with_dim(n);
+        let (lower, upper): (Vec<f64>, Vec<f64>) = boxes.iter().copied().unzip();
+        bounds.set(&lower, &upper);
+        let mut phi = vec![0.0; n];
+        let mut tight = 0;
+        for lambda in [1.0, 0.9, 0.5] {
+            let ncp = NcpFunction { lambda };
+            for _ in 0..20_000 {
+                let scale = 10f64.powi(rng.random_range(-3..=6));
+                let z: Vec<f64> = (0..n)
+                    .map(|_| scale * rng.random_range(-1.0..1.0))
+                    .collect();
+                let f: Vec<f64> = (0..n)
+                    .map(|_| 10f64.powi(rng.random_range(-3..=6)) * rng.random_range(-1.0..1.0))
+                    .collect();
+                bounds.scale = (0..n).map(|_| rng.random_range(0.1..10.0)).collect();
+                let merit = evaluate_phi(ncp, &bounds, &z, &f, &mut phi);
+                let floor = merit_floor(ncp, &bounds, &z);
+                assert!(
+                    floor <= merit,
+                    "floor {floor:e} > merit {merit:e} at {z:?}, {f:?}"
+                );
+                tight += usize::from(lambda == 1.0 && floor > 0.3 * merit);
+            }
+        }
+        assert!(tight > 1000, "the floor is rarely informative: {tight}");
+        assert!(merit_floor(FB, &bounds, &[0.0, f64::NAN, 0.0, 0.0, 0.5]).is_nan());
+        assert_eq!(merit_floor(FB, &bounds, &[1e9, 3.0, 0.0, 0.0, 0.5]), 0.0);
     }
 }

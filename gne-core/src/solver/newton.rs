@@ -1286,11 +1286,23 @@ fn line_search<P: Mcp + ?Sized>(
         };
     }
     let mut step = 1.0f64;
+    let mut evaluated_any = false;
     let mut all_non_finite = true;
     for trial in 1..=settings.max_line_search_steps {
         for ((zt, &z), &d) in w.z_trial.iter_mut().zip(&w.z).zip(&w.direction) {
             *zt = z + step * d;
         }
+        let floor = fischer::merit_floor(ncp, &w.bounds, &w.z_trial);
+        if certainly_rejected(settings, (reference, merit), slope, step, floor) {
+            // The evaluation would reject this point and shrink the step
+            // by `backtrack_min`: do that without it.
+            step *= settings.backtrack_min;
+            if step < min_step {
+                break;
+            }
+            continue;
+        }
+        evaluated_any = true;
         let with_jacobian = jacobian_first && trial == 1;
         if with_jacobian {
             problem.residual_and_jacobian(&w.z_trial, &mut w.f_trial, &mut w.jac);
@@ -1326,5 +1338,34 @@ fn line_search<P: Mcp + ?Sized>(
             break;
         }
     }
-    LineSearch::Failed { all_non_finite }
+    LineSearch::Failed {
+        all_non_finite: evaluated_any && all_non_finite,
+    }
+}
+
+/// Whether a trial point at `step` whose merit is at least `floor`
+/// ([`fischer::merit_floor`]) would certainly be rejected by the Armijo
+/// test of [`line_search`], with `backtrack_min * step` as the next step:
+/// then the search skips its evaluation and takes the same next step, so
+/// the iterates are those of a search that evaluates every trial. The
+/// next step is certain when the shrink factor is fixed
+/// (`backtrack_min == backtrack_max`, the default) or when even the floor's
+/// quadratic interpolation falls below `backtrack_min * step` (a larger
+/// merit only shortens the interpolated step).
+fn certainly_rejected(
+    settings: &SolverSettings,
+    (reference, merit): (f64, f64),
+    slope: f64,
+    step: f64,
+    floor: f64,
+) -> bool {
+    // NaN compares false: a NaN floor never skips.
+    if !(floor > reference + settings.armijo_sigma * step * slope) {
+        return false;
+    }
+    if settings.backtrack_min == settings.backtrack_max {
+        return true;
+    }
+    let curvature = floor - merit - slope * step;
+    curvature > 0.0 && -slope * step * step / (2.0 * curvature) <= settings.backtrack_min * step
 }
