@@ -1359,8 +1359,7 @@ fn certainly_rejected(
     step: f64,
     floor: f64,
 ) -> bool {
-    // NaN compares false: a NaN floor never skips.
-    if !(floor > reference + settings.armijo_sigma * step * slope) {
+    if floor.is_nan() || floor <= reference + settings.armijo_sigma * step * slope {
         return false;
     }
     if settings.backtrack_min == settings.backtrack_max {
