@@ -205,28 +205,21 @@ impl Bounds {
 }
 
 /// A lower bound of the merit `|Phi(z)|^2 / 2` from the bounds alone,
-/// whatever `F(z)` is: a row is at least as far from zero as `z_i` is from
-/// its box, times `lambda` (times `lambda^2 (2 - sqrt 2)` above the upper
-/// bound of a two-sided box). Both follow from `fb(a, b) <= min(a, b)`, and
+/// whatever `F(z)` is: a row is at least `lambda` times the distance of
+/// `z_i` below its lower bound, and `lambda^2 (2 - sqrt 2)` times the
+/// distance above its upper bound (the factor of a two-sided box, used for
+/// every upper bound). Both follow from `fb(a, b) <= min(a, b)`, and
 /// `fb(a, b) >= (2 - sqrt 2) min(a, b)` for `a, b > 0`. Computed with a
-/// relative margin of `1e-6` for rounding; NaN for a NaN `z`.
+/// relative margin of `1e-6` for rounding; NaN if some `z_i` is not finite.
 pub(crate) fn merit_floor(ncp: NcpFunction, bounds: &Bounds, z: &[f64]) -> f64 {
-    let one_sided = ncp.lambda * (1.0 - 1e-6);
-    let two_sided_upper = one_sided * ncp.lambda * (2.0 - std::f64::consts::SQRT_2);
+    let below = ncp.lambda * (1.0 - 1e-6);
+    let above = below * ncp.lambda * (2.0 - std::f64::consts::SQRT_2);
     let mut sum = 0.0;
-    for (i, &zi) in z.iter().enumerate() {
-        let (l, u) = (bounds.lower[i], bounds.upper[i]);
-        let v = match bounds.kinds[i] {
-            BoundKind::Free => 0.0,
-            BoundKind::Lower => one_sided * (l - zi).max(0.0),
-            BoundKind::Upper => one_sided * (zi - u).max(0.0),
-            BoundKind::Both if zi < l => one_sided * (l - zi),
-            BoundKind::Both if zi > u => two_sided_upper * (zi - u),
-            BoundKind::Both => 0.0,
-            BoundKind::Fixed => (1.0 - 1e-6) * (zi - l).abs(),
-        };
-        // `max(0.0)` and the comparisons above would hide a NaN entry.
-        sum += if zi.is_nan() { f64::NAN } else { v * v };
+    for ((&zi, &l), &u) in z.iter().zip(&bounds.lower).zip(&bounds.upper) {
+        // Infinite bounds give 0; `zi - zi` keeps a NaN or infinite `zi`,
+        // which `max` would hide.
+        let v = below * (l - zi).max(0.0) + above * (zi - u).max(0.0);
+        sum += v * v + (zi - zi);
     }
     0.5 * sum
 }
