@@ -216,10 +216,10 @@ pub(crate) fn merit_floor(ncp: NcpFunction, bounds: &Bounds, z: &[f64]) -> f64 {
     let above = below * ncp.lambda * (2.0 - std::f64::consts::SQRT_2);
     let mut sum = 0.0;
     for ((&zi, &l), &u) in z.iter().zip(&bounds.lower).zip(&bounds.upper) {
-        // Infinite bounds give 0; `zi - zi` keeps a NaN or infinite `zi`,
+        // Infinite bounds give 0; `zi * 0.0` keeps a NaN or infinite `zi`,
         // which `max` would hide.
         let v = below * (l - zi).max(0.0) + above * (zi - u).max(0.0);
-        sum += v * v + (zi - zi);
+        sum += v * v + zi * 0.0;
     }
     0.5 * sum
 }
@@ -525,6 +525,7 @@ mod tests {
         }
         assert!(tight > 1000, "the floor is rarely informative: {tight}");
         assert!(merit_floor(FB, &bounds, &[0.0, f64::NAN, 0.0, 0.0, 0.5]).is_nan());
+        assert!(merit_floor(FB, &bounds, &[0.0, 1.0, -inf, 0.0, 0.5]).is_nan());
         assert_eq!(merit_floor(FB, &bounds, &[1e9, 3.0, 0.0, 0.0, 0.5]), 0.0);
     }
 }
