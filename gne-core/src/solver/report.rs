@@ -91,7 +91,10 @@ pub struct IterationRecord {
     pub regularization: f64,
     /// Direction of that step.
     pub step: StepKind,
-    /// Merit evaluations in that step's line search.
+    /// Trial points of that step's line search, counting those rejected
+    /// without evaluating `F` because the bounds alone put their merit
+    /// above the Armijo threshold (so the trials can exceed the residual
+    /// evaluations).
     pub line_search_trials: usize,
 }
 
