@@ -512,3 +512,62 @@ fn chord_steps_reuse_factorizations() {
     let cube = solve_with(&mut cube_root_of_8(), &[9.0], settings);
     assert!(cube.is_solved() && (cube.z[0] - 2.0).abs() < 1e-10);
 }
+
+/// The KKT system of `min -x + beta/2 u^2` subject to `x = u` (multiplier
+/// `m`) and `-1 <= u <= 1`, a one-stage picture of the racing game:
+/// `F = (m - 1, beta u - m, x - u)` over `(x, u, m)`, solved by
+/// `x = u = m = 1` (u on its upper bound, `F_u = beta - 1 < 0`). From zero
+/// the linearization sees no bound and its Newton step moves `u` to about
+/// `1 / beta = 1000`: the line search rejects those trial points from the
+/// bounds alone, without evaluating `F`, with plain halving and with the
+/// interpolated shrink factor, and still reaches the solution.
+#[test]
+fn overshooting_trial_points_are_rejected_without_evaluating_f() {
+    use std::cell::Cell;
+    let beta = 1e-3;
+    for (backtrack_min, backtrack_max) in [(0.5, 0.5), (0.1, 0.5)] {
+        let calls = Cell::new(0usize);
+        let farthest = Cell::new(0.0f64);
+        // Columns x, u, m; CSC order: (m_row, x), (u_row, u), (m_row, u),
+        // (x_row, m), (u_row, m).
+        let pattern =
+            JacobianPattern::from_entries(3, &[(2, 0), (1, 1), (2, 1), (0, 2), (1, 2)]).unwrap();
+        let mut problem = ClosureMcp::new(
+            vec![-INF, -1.0, -INF],
+            vec![INF, 1.0, INF],
+            pattern,
+            |z: &[f64], f: &mut [f64]| {
+                calls.set(calls.get() + 1);
+                farthest.set(farthest.get().max(z[1].abs()));
+                f[0] = z[2] - 1.0;
+                f[1] = beta * z[1] - z[2];
+                f[2] = z[0] - z[1];
+            },
+            |_z: &[f64], jac: &mut [f64]| jac.copy_from_slice(&[1.0, beta, -1.0, 1.0, -1.0]),
+        )
+        .unwrap();
+        let settings = SolverSettings {
+            record_log: true,
+            backtrack_min,
+            backtrack_max,
+            ..Default::default()
+        };
+        let report = solve_with(&mut problem, &[0.0; 3], settings);
+        assert!(report.is_solved(), "{:?}", report.status);
+        for &zi in &report.z {
+            assert!((zi - 1.0).abs() < 1e-7, "{:?}", report.z);
+        }
+        // The first line search walked back from u = 1000 (at least the
+        // trials 1, 1/2, ..., down to u < 2), but F saw none beyond u = 2.
+        let first = &report.log[1];
+        assert_eq!(first.step, StepKind::Newton);
+        assert!(first.line_search_trials >= 4, "{first:?}");
+        assert!(first.step_length < 2e-3, "{first:?}");
+        assert!(
+            farthest.get() < 2.0,
+            "F evaluated at u = {}",
+            farthest.get()
+        );
+        assert_eq!(report.residual_evaluations, calls.get());
+    }
+}
