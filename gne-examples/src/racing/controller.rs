@@ -193,13 +193,13 @@ impl GameController {
             }
         }
         let normalized = SharedWeights::normalized(self.relaxed.structure()?);
-        let relaxed_starts: Vec<&[f64]> = shifted_plan
+        // The shifted plan (if any), then the rollout with restarts.
+        let relaxed_starts = shifted_plan
             .iter()
             .map(Vec::as_slice)
-            .chain([rollout.as_slice()])
-            .collect();
-        let last = relaxed_starts.len() - 1;
-        for (k, start) in relaxed_starts.into_iter().enumerate() {
+            .chain([rollout.as_slice()]);
+        let last = usize::from(shifted_plan.is_some());
+        for (k, start) in relaxed_starts.enumerate() {
             set_restarts(&mut self.relaxed, k == last);
             let relaxed = self.relaxed.solve(&normalized, Start::Primal(start))?;
             if relaxed.is_solved() {
