@@ -85,6 +85,13 @@ struct PivotSequence {
     active_entry: Vec<usize>,
     /// The entries outside the active set.
     inactive: Vec<usize>,
+    /// The entries outside the active set that are nonzero in the matrix
+    /// being factorized (the refactorization's low-rank correction holds
+    /// them).
+    missing: Vec<usize>,
+    /// Columns of low-rank corrections summed over the refactorizations
+    /// since the last pivoting one (see [`DEFERRED_PIVOTING_LIMIT`]).
+    deferred: usize,
     pivoting: PivotingLu,
     refactor: StaticLu,
 }
@@ -98,6 +105,8 @@ impl PivotSequence {
             active_val: Vec::with_capacity(nnz),
             active_entry: Vec::with_capacity(nnz),
             inactive: Vec::with_capacity(nnz),
+            missing: Vec::with_capacity(nnz),
+            deferred: 0,
             pivoting: PivotingLu::with_dim(n, 4 * nnz),
             refactor: StaticLu::with_dim(n),
         }
@@ -122,6 +131,8 @@ pub(crate) struct NewtonMatrix {
     diagonal: Vec<usize>,
     /// Row of each Jacobian entry (copied, so that assembly needs no pattern).
     jac_rows: Vec<usize>,
+    /// Column of each entry of `H`.
+    entry_col: Vec<usize>,
     /// Infinity norm of each row of the assembled matrix.
     row_norms: Vec<f64>,
     /// Fill-reducing column order (COLAMD): column `order[j]` is eliminated
@@ -140,6 +151,8 @@ pub(crate) struct NewtonMatrix {
     /// pivots that vanished after an active-set change.
     pivot_tolerance: f64,
     rhs_copy: Vec<f64>,
+    /// `b - H x` of the last [`backward_error`](Self::backward_error).
+    residual: Vec<f64>,
     scratch: Vec<f64>,
 }
 
@@ -199,6 +212,9 @@ impl NewtonMatrix {
             col_ptrs.push(rows.len());
         }
         let nnz = rows.len();
+        let entry_col = (0..n)
+            .flat_map(|j| std::iter::repeat_n(j, col_ptrs[j + 1] - col_ptrs[j]))
+            .collect();
         let structure = SymbolicSparseColMat::new_checked(n, n, col_ptrs, None, rows);
         let order = match ordering {
             Some(hint) => column_order(&with_diagonal(hint))?,
@@ -211,6 +227,7 @@ impl NewtonMatrix {
             jac_to_h,
             diagonal,
             jac_rows: jr.to_vec(),
+            entry_col,
             row_norms: vec![0.0; n],
             order,
             sequences: [
@@ -222,6 +239,7 @@ impl NewtonMatrix {
             supernodal: None,
             pivot_tolerance: 1e-6,
             rhs_copy: vec![0.0; n],
+            residual: vec![0.0; n],
             scratch: vec![0.0; n],
         })
     }
@@ -287,17 +305,12 @@ impl NewtonMatrix {
             return supernodal.factor_and_solve(self.structure.as_ref(), &self.values, rhs);
         }
         self.rhs_copy.copy_from_slice(rhs);
-        if self.sequences[self.slot].refactor.is_loaded()
-            && self.nonzeros_are_active()
-            && self.sequences[self.slot]
-                .refactor
-                .refactor(&self.values, self.pivot_tolerance)
-                .is_ok()
-        {
-            self.sequences[self.slot]
-                .refactor
-                .solve(rhs, &mut self.scratch);
-            if self.backward_error(rhs) <= REFACTOR_BACKWARD_ERROR {
+        if self.refactor() {
+            let sequence = &mut self.sequences[self.slot];
+            sequence.refactor.solve(rhs, &mut self.scratch);
+            if self.refine(rhs) <= REFACTOR_BACKWARD_ERROR {
+                let sequence = &mut self.sequences[self.slot];
+                sequence.deferred += sequence.refactor.correction_rank();
                 return Ok(Factorization::Refactored);
             }
             rhs.copy_from_slice(&self.rhs_copy);
@@ -377,9 +390,50 @@ impl NewtonMatrix {
         }
     }
 
+    /// Refactorizes with the current pivot sequence, replacing small pivots
+    /// and taking nonzero entries outside the active set into the low-rank
+    /// correction; `false` if the sequence cannot (or should no longer) be
+    /// used and a pivoting factorization is due.
+    fn refactor(&mut self) -> bool {
+        let sequence = &mut self.sequences[self.slot];
+        if !sequence.refactor.is_loaded() {
+            return false;
+        }
+        // NaN counts as nonzero: the correction then fails to prepare.
+        sequence.missing.clear();
+        sequence.missing.extend(
+            sequence
+                .inactive
+                .iter()
+                .copied()
+                .filter(|&k| self.values[k] != 0.0),
+        );
+        if sequence
+            .refactor
+            .refactor(&self.values, self.pivot_tolerance)
+            .is_err()
+        {
+            return false;
+        }
+        let rows = self.structure.row_idx();
+        for &k in &sequence.missing {
+            if sequence
+                .refactor
+                .add_missing_entry(rows[k], self.entry_col[k], self.values[k])
+                .is_err()
+            {
+                return false;
+            }
+        }
+        sequence.deferred + sequence.refactor.correction_rank() <= DEFERRED_PIVOTING_LIMIT
+            && sequence.refactor.prepare_correction().is_ok()
+    }
+
     /// A pivoting factorization, whose pivot order and factor patterns the
     /// refactorization then reuses.
     fn pivot(&mut self) -> Result<(), LinearFailure> {
+        self.sequences[self.slot].deferred = 0;
+        self.sequences[self.slot].missing.clear();
         let (cp, ri) = (self.structure.col_ptr(), self.structure.row_idx());
         // NaN counts as nonzero, so that the pivoting LU sees it and fails.
         for (a, &v) in self.sequences[self.slot]
@@ -440,30 +494,49 @@ impl NewtonMatrix {
         Ok(())
     }
 
-    /// Whether the current pivot sequence's patterns cover the matrix:
-    /// every entry outside the active set is exactly zero (a zero written
-    /// outside the patterns of `L` and `U` leaves the refactorization's
-    /// scratch untouched).
-    fn nonzeros_are_active(&self) -> bool {
-        self.sequences[self.slot]
-            .inactive
-            .iter()
-            .all(|&k| self.values[k] == 0.0)
+    /// The backward error of the solution `x` of a refactorization, after
+    /// up to [`MAX_REFINEMENTS`] steps of iterative refinement while it is
+    /// above [`REFACTOR_BACKWARD_ERROR`] but shrinking.
+    fn refine(&mut self, x: &mut [f64]) -> f64 {
+        let mut error = self.backward_error(x);
+        for _ in 0..MAX_REFINEMENTS {
+            if error <= REFACTOR_BACKWARD_ERROR || error > REFINABLE_BACKWARD_ERROR {
+                break;
+            }
+            let sequence = &mut self.sequences[self.slot];
+            sequence
+                .refactor
+                .solve(&mut self.residual, &mut self.scratch);
+            for (xi, &d) in x.iter_mut().zip(&self.residual) {
+                *xi += d;
+            }
+            let refined = self.backward_error(x);
+            // A NaN error is not smaller: the loop ends, and the check rejects it.
+            let improved = refined < error;
+            error = refined;
+            if !improved {
+                break;
+            }
+        }
+        error
     }
 
-    /// `|H x - b|_inf / (|H|_inf |x|_inf + |b|_inf)` with `b` in `rhs_copy`.
+    /// `|H x - b|_inf / (|H|_inf |x|_inf + |b|_inf)` with `b` in `rhs_copy`;
+    /// leaves `b - H x` in `residual`.
     fn backward_error(&mut self, x: &[f64]) -> f64 {
-        let r = &mut self.scratch;
+        let r = &mut self.residual;
         r.copy_from_slice(&self.rhs_copy);
-        // The other entries are zero (checked before refactorizing).
-        let (cp, ri) = (
-            &self.sequences[self.slot].active_ptr,
-            &self.sequences[self.slot].active_row,
-        );
+        // The other entries are zero.
+        let sequence = &self.sequences[self.slot];
+        let (cp, ri) = (&sequence.active_ptr, &sequence.active_row);
         for (j, &xj) in x.iter().enumerate() {
             for k in cp[j]..cp[j + 1] {
-                r[ri[k]] -= self.values[self.sequences[self.slot].active_entry[k]] * xj;
+                r[ri[k]] -= self.values[sequence.active_entry[k]] * xj;
             }
+        }
+        let rows = self.structure.row_idx();
+        for &k in &sequence.missing {
+            r[rows[k]] -= self.values[k] * x[self.entry_col[k]];
         }
         // `f64::max` drops a NaN operand; these maxima must keep it.
         let residual = max_abs(r);
@@ -497,6 +570,21 @@ fn with_diagonal(pattern: &JacobianPattern) -> SymbolicSparseColMat<usize> {
     }
     SymbolicSparseColMat::new_checked(n, n, col_ptrs, None, rows)
 }
+
+/// Refactorizations with the same pivot sequence may carry low-rank
+/// corrections of at most this many columns in total (each a triangular
+/// solve, against a pivoting factorization's cost of about 30 of them at
+/// N = 10) before the next one pivots again: a pivot or an entry that
+/// stays bad is then repaired once instead of corrected at every
+/// factorization.
+const DEFERRED_PIVOTING_LIMIT: usize = 1000;
+
+/// At most this many steps of iterative refinement for a refactorization's
+/// solve, and only from a backward error below [`REFINABLE_BACKWARD_ERROR`]:
+/// each step costs a solve and a residual, a new pivoting factorization
+/// about 30 solves.
+const MAX_REFINEMENTS: usize = 2;
+const REFINABLE_BACKWARD_ERROR: f64 = 1e-4;
 
 /// A pivoting factorization keeps a column's previous pivot row while it is
 /// at least this fraction of the largest candidate: the pivot sequence, its
@@ -597,56 +685,139 @@ impl Supernodal {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::solver::refactor::MAX_CORRECTION_RANK;
 
     /// Solves with `H = J` (alpha = 0, beta = 1) and checks `|H x - b|`.
-    fn solve_and_check(matrix: &mut NewtonMatrix, pattern: &JacobianPattern, jac: &[f64]) {
+    fn solve_and_check(
+        matrix: &mut NewtonMatrix,
+        pattern: &JacobianPattern,
+        jac: &[f64],
+    ) -> Factorization {
         let n = pattern.dim();
         matrix.assemble(&vec![0.0; n], &vec![1.0; n], jac, 0.0);
         let b: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
         let mut x = b.clone();
-        matrix.factor_and_solve(&mut x, false).unwrap();
+        let factorization = matrix.factor_and_solve(&mut x, false).unwrap();
         let mut r = b;
         for (k, (i, j)) in pattern.entries().enumerate() {
             r[i] -= jac[k] * x[j];
         }
         assert!(max_abs(&r) < 1e-12, "residual {r:?}");
+        factorization
     }
 
-    /// An entry that was zero when the pivot sequence was chosen, and so
-    /// left out of the factors' patterns, forces a new pivoting
-    /// factorization when it becomes nonzero.
+    /// Entries that were zero when the pivot sequence was chosen, and so
+    /// left out of the factors' patterns, are not lost when they become
+    /// nonzero: in a few columns the refactorization's low-rank correction
+    /// takes them, in more a new pivoting factorization.
     #[test]
     fn entries_that_become_nonzero_are_not_lost() {
-        let n = 4;
+        let n = MAX_CORRECTION_RANK + 4;
         let entries: Vec<(usize, usize)> =
             (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).collect();
         let pattern = JacobianPattern::from_entries(n, &entries).unwrap();
         let mut matrix = NewtonMatrix::new(&pattern, None).unwrap();
-        // Diagonal (with one off-diagonal pair) first, then dense.
-        let sparse: Vec<f64> = pattern
-            .entries()
-            .map(|(i, j)| match (i, j) {
-                _ if i == j => 2.0 + i as f64,
-                (0, 3) | (3, 0) => 1.0,
-                _ => 0.0,
-            })
-            .collect();
-        let dense: Vec<f64> = pattern
-            .entries()
-            .map(|(i, j)| {
-                if i == j {
-                    5.0
-                } else {
-                    1.0 / (1 + i + 2 * j) as f64
-                }
-            })
-            .collect();
-        solve_and_check(&mut matrix, &pattern, &sparse);
+        let values = |nonzero: &dyn Fn(usize, usize) -> bool| -> Vec<f64> {
+            pattern
+                .entries()
+                .map(|(i, j)| match (i, j) {
+                    _ if i == j => 5.0 + i as f64,
+                    _ if nonzero(i, j) => 1.0 / (1 + i + 2 * j) as f64,
+                    _ => 0.0,
+                })
+                .collect()
+        };
+        // Diagonal with one off-diagonal pair, then three more entries in
+        // two columns, then dense.
+        let pair = |i, j| matches!((i, j), (0, 3) | (3, 0));
+        let sparse = values(&pair);
+        let few = values(&|i, j| pair(i, j) || matches!((i, j), (5, 1) | (7, 1) | (2, 6)));
+        let dense = values(&|_, _| true);
+        assert_eq!(
+            solve_and_check(&mut matrix, &pattern, &sparse),
+            Factorization::Pivoted
+        );
         let sparse_nnz = matrix.factor_nnz();
-        solve_and_check(&mut matrix, &pattern, &dense);
+        assert_eq!(
+            solve_and_check(&mut matrix, &pattern, &few),
+            Factorization::Refactored
+        );
+        assert_eq!(matrix.factor_nnz(), sparse_nnz, "corrected, not pivoted");
+        assert_eq!(
+            solve_and_check(&mut matrix, &pattern, &dense),
+            Factorization::Pivoted
+        );
         assert!(matrix.factor_nnz() > sparse_nnz);
         // The active set only grows: the sparse matrix refactorizes.
-        solve_and_check(&mut matrix, &pattern, &sparse);
+        assert_eq!(
+            solve_and_check(&mut matrix, &pattern, &sparse),
+            Factorization::Refactored
+        );
+    }
+
+    /// A pivot of the old sequence that vanishes is replaced and corrected,
+    /// not pivoted again, and the solves (plain, chord and transposed) are
+    /// those of the matrix itself; a pivot that stays bad is repaired by a
+    /// new pivoting factorization once the corrections add up to
+    /// [`DEFERRED_PIVOTING_LIMIT`] columns.
+    #[test]
+    fn vanishing_pivots_are_corrected_then_repaired() {
+        let n = 3;
+        let entries: Vec<(usize, usize)> =
+            (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).collect();
+        let pattern = JacobianPattern::from_entries(n, &entries).unwrap();
+        let mut matrix = NewtonMatrix::new(&pattern, None).unwrap();
+        let first = matrix.order[0];
+        let values = |corner: f64| -> Vec<f64> {
+            pattern
+                .entries()
+                .map(|(i, j)| match (i, j) {
+                    _ if i == j && i == first => corner,
+                    _ if i == j => 4.0,
+                    _ => 1.0 + 0.5 * (i + 2 * j) as f64,
+                })
+                .collect()
+        };
+        // The first column eliminated keeps its diagonal pivot while it is
+        // large; then it vanishes.
+        assert_eq!(
+            solve_and_check(&mut matrix, &pattern, &values(4.0)),
+            Factorization::Pivoted
+        );
+        let vanishing = values(1e-13);
+        assert_eq!(
+            solve_and_check(&mut matrix, &pattern, &vanishing),
+            Factorization::Refactored
+        );
+        assert_eq!(matrix.sequences[matrix.slot].refactor.correction_rank(), 1);
+        let b = [0.5, -1.0, 2.0];
+        let residual = |x: &[f64], transposed: bool| -> f64 {
+            let mut r = b.to_vec();
+            for (k, (i, j)) in pattern.entries().enumerate() {
+                if transposed {
+                    r[j] -= vanishing[k] * x[i];
+                } else {
+                    r[i] -= vanishing[k] * x[j];
+                }
+            }
+            max_abs(&r)
+        };
+        let mut x = b;
+        matrix.solve_with_last_factors(&mut x, false).unwrap();
+        assert!(residual(&x, false) < 1e-12);
+        let mut y = b;
+        matrix.solve_transposed_with_last_factors(&mut y).unwrap();
+        assert!(residual(&y, true) < 1e-12);
+        // The same matrix again and again: corrected until the limit, then
+        // pivoted, and the new sequence needs no correction.
+        let mut kinds = Vec::new();
+        for _ in 0..DEFERRED_PIVOTING_LIMIT + 2 {
+            kinds.push(solve_and_check(&mut matrix, &pattern, &vanishing));
+        }
+        let first_pivot = kinds.iter().position(|&k| k == Factorization::Pivoted);
+        assert_eq!(first_pivot, Some(DEFERRED_PIVOTING_LIMIT - 1), "{kinds:?}");
+        assert_eq!(kinds.last(), Some(&Factorization::Refactored));
+        assert_eq!(matrix.sequences[matrix.slot].refactor.correction_rank(), 0);
     }
 
     /// The transposed solve with the factors of a matrix that needs row

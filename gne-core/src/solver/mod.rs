@@ -32,6 +32,7 @@ mod error;
 mod fischer;
 mod interior;
 mod linear;
+mod lowrank;
 mod newton;
 mod pivoting;
 mod refactor;
