@@ -370,12 +370,14 @@ impl StaticLu {
 impl Triangles {
     /// `y <- U^{-1} L^{-1} y`, in step numbering.
     fn solve(&self, y: &mut [f64]) {
+        self.check(y);
         for j in 0..self.n {
             let yj = y[j];
             if yj != 0.0 {
                 let range = self.l_ptr[j]..self.l_ptr[j + 1];
                 for (&i, &l) in self.l_row[range.clone()].iter().zip(&self.l_val[range]) {
-                    y[i] -= l * yj;
+                    // SAFETY: rows are pivot positions `< n` (`check`).
+                    unsafe { *y.get_unchecked_mut(i) -= l * yj };
                 }
             }
         }
@@ -385,7 +387,8 @@ impl Triangles {
             if yj != 0.0 {
                 let range = self.u_ptr[j]..self.u_ptr[j + 1];
                 for (&k, &u) in self.u_row[range.clone()].iter().zip(&self.u_val[range]) {
-                    y[k] -= u * yj;
+                    // SAFETY: as above.
+                    unsafe { *y.get_unchecked_mut(k) -= u * yj };
                 }
             }
         }
@@ -393,12 +396,14 @@ impl Triangles {
 
     /// `y <- L^{-T} U^{-T} y`, in step numbering.
     fn solve_transposed(&self, y: &mut [f64]) {
+        self.check(y);
         // U' is lower triangular: column j of U is row j of U'.
         for j in 0..self.n {
             let range = self.u_ptr[j]..self.u_ptr[j + 1];
             let mut s = y[j];
             for (&k, &u) in self.u_row[range.clone()].iter().zip(&self.u_val[range]) {
-                s -= u * y[k];
+                // SAFETY: rows are pivot positions `< n` (`check`).
+                s -= u * unsafe { *y.get_unchecked(k) };
             }
             y[j] = s / self.u_diag[j];
         }
@@ -407,10 +412,25 @@ impl Triangles {
             let range = self.l_ptr[j]..self.l_ptr[j + 1];
             let mut s = y[j];
             for (&i, &l) in self.l_row[range.clone()].iter().zip(&self.l_val[range]) {
-                s -= l * y[i];
+                // SAFETY: as above.
+                s -= l * unsafe { *y.get_unchecked(i) };
             }
             y[j] = s;
         }
+    }
+
+    /// The unchecked accesses of the solves rely on this: every row index
+    /// of `L` and `U` is `< n` (asserted by
+    /// [`StaticLu::load_structure`], the only writer of the patterns) and
+    /// `y` has length `n`.
+    fn check(&self, y: &[f64]) {
+        assert!(
+            y.len() == self.n
+                && self.u_diag.len() == self.n
+                && self.l_ptr.len() == self.n + 1
+                && self.u_ptr.len() == self.n + 1
+        );
+        debug_assert!(self.l_row.iter().chain(&self.u_row).all(|&i| i < self.n));
     }
 }
 
