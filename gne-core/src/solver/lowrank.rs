@@ -46,17 +46,20 @@ pub(crate) struct LowRank {
 }
 
 impl LowRank {
-    /// Room for corrections of `n x n` matrices with up to `max_rank` columns.
+    /// Corrections of `n x n` matrices with up to `max_rank` columns. The
+    /// `n x rank` blocks grow to the largest rank used and keep their
+    /// capacity (reserving `n * max_rank` up front would cost a large
+    /// problem memory that most of its factorizations never touch).
     pub(crate) fn with_dim(n: usize, max_rank: usize) -> Self {
         Self {
             n,
             max_rank,
             steps: Vec::with_capacity(max_rank),
-            u: Vec::with_capacity(n * max_rank),
-            z: Vec::with_capacity(n * max_rank),
+            u: Vec::new(),
+            z: Vec::new(),
             capacitance: Vec::with_capacity(max_rank * max_rank),
             swaps: Vec::with_capacity(max_rank),
-            z_transposed: Vec::with_capacity(n * max_rank),
+            z_transposed: Vec::new(),
             transposed_ready: false,
             small: Vec::with_capacity(max_rank),
         }
