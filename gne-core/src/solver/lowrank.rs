@@ -47,9 +47,9 @@ pub(crate) struct LowRank {
 
 impl LowRank {
     /// Corrections of `n x n` matrices with up to `max_rank` columns. The
-    /// `n x rank` blocks grow to the largest rank used and keep their
-    /// capacity (reserving `n * max_rank` up front would cost a large
-    /// problem memory that most of its factorizations never touch).
+    /// `n x max_rank` blocks are reserved by [`reserve`](Self::reserve),
+    /// when a pivot sequence is first loaded, so that pivot slots that are
+    /// never used cost no memory.
     pub(crate) fn with_dim(n: usize, max_rank: usize) -> Self {
         Self {
             n,
@@ -62,6 +62,15 @@ impl LowRank {
             z_transposed: Vec::new(),
             transposed_ready: false,
             small: Vec::with_capacity(max_rank),
+        }
+    }
+
+    /// Reserves the `n x max_rank` blocks (`3 * 8 * max_rank` bytes per
+    /// row), once: afterwards no correction allocates.
+    pub(crate) fn reserve(&mut self) {
+        let full = self.n * self.max_rank;
+        for block in [&mut self.u, &mut self.z, &mut self.z_transposed] {
+            block.reserve(full.saturating_sub(block.len()));
         }
     }
 

@@ -133,6 +133,7 @@ impl StaticLu {
             self.column_step[c] = step;
         }
         self.correction.clear();
+        self.correction.reserve();
         self.a_ptr.clear();
         self.a_entry.clear();
         self.a_pos.clear();
@@ -182,9 +183,13 @@ impl StaticLu {
             }
             f.u_ptr.push(f.u_row.len());
         }
-        // The refactorization's unchecked inner loop relies on this.
+        // The refactorization's and the solves' unchecked loops rely on this.
         assert!(
-            f.l_row.iter().chain(&f.u_row).all(|&i| i < n),
+            f.l_row
+                .iter()
+                .chain(&f.u_row)
+                .chain(&self.a_pos)
+                .all(|&i| i < n),
             "factor rows must be pivot positions"
         );
         f.u_diag.clear();
@@ -230,22 +235,29 @@ impl StaticLu {
         for j in 0..n {
             let range = self.a_ptr[j]..self.a_ptr[j + 1];
             for (&k, &i) in self.a_entry[range.clone()].iter().zip(&self.a_pos[range]) {
-                work[i] = values[k];
+                // SAFETY: `k < values.len()` (asserted above) and `i` is a
+                // pivot position `< n` (checked when loaded).
+                unsafe { *work.get_unchecked_mut(i) = *values.get_unchecked(k) };
             }
             let (u_start, u_end) = (f.u_ptr[j], f.u_ptr[j + 1]);
-            for q in u_start..u_end {
-                let k = f.u_row[q];
-                let ukj = work[k];
-                work[k] = 0.0;
-                f.u_val[q] = ukj;
+            let (l_ptr, l_row, l_val) = (&f.l_ptr, &f.l_row, &f.l_val);
+            for (&k, u) in f.u_row[u_start..u_end]
+                .iter()
+                .zip(&mut f.u_val[u_start..u_end])
+            {
+                // SAFETY: every row index of `U` and `L` is a pivot position
+                // `< n` (checked when loaded, asserted above in debug
+                // builds), `work.len() == n` and `l_ptr.len() == n + 1`.
+                let ukj = unsafe { *work.get_unchecked(k) };
+                unsafe { *work.get_unchecked_mut(k) = 0.0 };
+                *u = ukj;
                 if ukj != 0.0 {
-                    let (l_start, l_end) = (f.l_ptr[k], f.l_ptr[k + 1]);
-                    let rows = &f.l_row[l_start..l_end];
-                    let vals = &f.l_val[l_start..l_end];
+                    let (l_start, l_end) =
+                        unsafe { (*l_ptr.get_unchecked(k), *l_ptr.get_unchecked(k + 1)) };
+                    let rows = &l_row[l_start..l_end];
+                    let vals = &l_val[l_start..l_end];
                     for (&i, &l) in rows.iter().zip(vals) {
-                        // SAFETY: every row index of `L` is a pivot
-                        // position `< n` (checked when loaded, asserted above
-                        // in debug builds), and `work.len() == n`.
+                        // SAFETY: as above.
                         unsafe { *work.get_unchecked_mut(i) -= l * ukj };
                     }
                 }
