@@ -573,10 +573,11 @@ fn with_diagonal(pattern: &JacobianPattern) -> SymbolicSparseColMat<usize> {
 
 /// Refactorizations with the same pivot sequence may carry low-rank
 /// corrections of at most this many columns in total (each a triangular
-/// solve, against a pivoting factorization's cost of about 30 of them at
-/// N = 10) before the next one pivots again: a pivot or an entry that
-/// stays bad is then repaired once instead of corrected at every
-/// factorization.
+/// solve, a pivoting factorization about 25-35 of them) before the next
+/// one pivots again: a pivot or an entry that stays bad is then repaired
+/// once instead of corrected for ever. Measured on the racing game with
+/// 16, 64, 100, 200 and 1000 (docs/performance.md, twelfth round): 16 and
+/// 64 pivoted again too early at N = 80, 100-1000 were alike.
 const DEFERRED_PIVOTING_LIMIT: usize = 1000;
 
 /// At most this many steps of iterative refinement for a refactorization's
