@@ -15,8 +15,32 @@ pub(crate) fn max_keep_nan(a: f64, b: f64) -> f64 {
 }
 
 /// `max_i |v_i|` (0 for an empty slice), NaN if any entry is NaN.
+///
+/// Four lanes of `if a > m { a } else { m }` (a comparison with NaN is
+/// false, so this alone would skip a NaN) and a separate NaN flag per lane,
+/// so that it vectorises; a fold over [`max_keep_nan`] branched per entry
+/// and was about a third of a backward-error check on the racing game.
 pub(crate) fn max_abs(v: &[f64]) -> f64 {
-    v.iter().fold(0.0, |m, x| max_keep_nan(m, x.abs()))
+    let mut lanes = [0.0f64; 4];
+    let mut nan = [false; 4];
+    let chunks = v.chunks_exact(4);
+    let tail = chunks.remainder();
+    for chunk in chunks {
+        for ((m, n), &x) in lanes.iter_mut().zip(&mut nan).zip(chunk) {
+            let a = x.abs();
+            *n |= a.is_nan();
+            *m = if a > *m { a } else { *m };
+        }
+    }
+    for ((m, n), &x) in lanes.iter_mut().zip(&mut nan).zip(tail) {
+        let a = x.abs();
+        *n |= a.is_nan();
+        *m = if a > *m { a } else { *m };
+    }
+    if nan.iter().any(|&n| n) {
+        return f64::NAN;
+    }
+    lanes.iter().fold(0.0, |m, &l| if l > m { l } else { m })
 }
 
 /// Whether every entry is finite, in one branch-free pass: `v * 0` is 0 for
@@ -57,6 +81,21 @@ mod tests {
         assert_eq!(max_abs(&[1.0, -3.0, 2.0]), 3.0);
         assert_eq!(max_abs(&[]), 0.0);
         assert_eq!(max_abs(&[f64::NEG_INFINITY]), f64::INFINITY);
+        // Every position of the lanes and the tail, and every size.
+        for len in 1..11 {
+            let v: Vec<f64> = (0..len).map(|i| (i as f64 - 4.5) * 0.5).collect();
+            let expected = v.iter().map(|x| x.abs()).fold(0.0, f64::max);
+            assert_eq!(max_abs(&v), expected, "len {len}");
+            for i in 0..len {
+                let mut w = v.clone();
+                w[i] = f64::NAN;
+                assert!(max_abs(&w).is_nan(), "NaN at {i} of {len}");
+                w[i] = -7.0;
+                assert_eq!(max_abs(&w), 7.0, "largest at {i} of {len}");
+                w[i] = f64::NEG_INFINITY;
+                assert_eq!(max_abs(&w), f64::INFINITY);
+            }
+        }
     }
 
     #[test]

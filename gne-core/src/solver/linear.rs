@@ -92,6 +92,11 @@ struct PivotSequence {
     /// Columns of low-rank corrections summed over the refactorizations
     /// since the last pivoting one (see [`DEFERRED_PIVOTING_LIMIT`]).
     deferred: usize,
+    /// Whether a solve with the current factors has passed the
+    /// backward-error check (a pivoting factorization is trusted; a
+    /// refactorization from [`NewtonMatrix::factor`] is checked by its
+    /// first solve).
+    checked: bool,
     pivoting: PivotingLu,
     refactor: StaticLu,
 }
@@ -107,6 +112,7 @@ impl PivotSequence {
             inactive: Vec::with_capacity(nnz),
             missing: Vec::with_capacity(nnz),
             deferred: 0,
+            checked: false,
             pivoting: PivotingLu::with_dim(n, 4 * nnz),
             refactor: StaticLu::with_dim(n),
         }
@@ -129,12 +135,16 @@ pub(crate) struct NewtonMatrix {
     jac_to_h: Vec<usize>,
     /// Position in `values` of each diagonal entry.
     diagonal: Vec<usize>,
+    /// Positions of the diagonal entries outside the Jacobian's pattern.
+    diagonal_only: Vec<usize>,
     /// Row of each Jacobian entry (copied, so that assembly needs no pattern).
     jac_rows: Vec<usize>,
     /// Column of each entry of `H`.
     entry_col: Vec<usize>,
-    /// Infinity norm of each row of the assembled matrix.
+    /// The absolute row sums of the assembled matrix.
     row_norms: Vec<f64>,
+    /// The infinity norm of the assembled matrix (the largest row norm).
+    norm: f64,
     /// Fill-reducing column order (COLAMD): column `order[j]` is eliminated
     /// at step `j`.
     order: Vec<usize>,
@@ -188,6 +198,7 @@ impl NewtonMatrix {
         let mut rows = Vec::with_capacity(pattern.nnz() + n);
         let mut jac_to_h = Vec::with_capacity(pattern.nnz());
         let mut diagonal = vec![0usize; n];
+        let mut diagonal_only = Vec::new();
         col_ptrs.push(0);
         for j in 0..n {
             let mut diagonal_done = false;
@@ -195,6 +206,7 @@ impl NewtonMatrix {
                 if !diagonal_done && i >= j {
                     if i > j {
                         diagonal[j] = rows.len();
+                        diagonal_only.push(rows.len());
                         rows.push(j);
                     }
                     diagonal_done = true;
@@ -207,6 +219,7 @@ impl NewtonMatrix {
             }
             if !diagonal_done {
                 diagonal[j] = rows.len();
+                diagonal_only.push(rows.len());
                 rows.push(j);
             }
             col_ptrs.push(rows.len());
@@ -226,9 +239,11 @@ impl NewtonMatrix {
             values: vec![0.0; nnz],
             jac_to_h,
             diagonal,
+            diagonal_only,
             jac_rows: jr.to_vec(),
             entry_col,
             row_norms: vec![0.0; n],
+            norm: 0.0,
             order,
             sequences: [
                 PivotSequence::new(n, nnz),
@@ -275,17 +290,30 @@ impl NewtonMatrix {
 
     /// Writes `diag(alpha) + diag(beta) J + mu I` into the values.
     pub(crate) fn assemble(&mut self, alpha: &[f64], beta: &[f64], jac: &[f64], mu: f64) {
-        self.values.fill(0.0);
-        for (k, (&pos, &row)) in self.jac_to_h.iter().zip(&self.jac_rows).enumerate() {
-            self.values[pos] = beta[row] * jac[k];
+        let n = self.n;
+        assert!(alpha.len() == n && beta.len() == n && jac.len() == self.jac_to_h.len());
+        let values = self.values.as_mut_slice();
+        // Every position is a Jacobian entry (overwritten below) or a
+        // diagonal outside the Jacobian's pattern.
+        for &pos in &self.diagonal_only {
+            values[pos] = 0.0;
         }
-        for (i, &pos) in self.diagonal.iter().enumerate() {
-            self.values[pos] += alpha[i] + mu;
+        for ((&pos, &row), &v) in self.jac_to_h.iter().zip(&self.jac_rows).zip(jac) {
+            // SAFETY: `pos < values.len()` and `row < n` by construction in
+            // `new` (positions of `H`, rows of the pattern); `beta.len() == n`.
+            unsafe { *values.get_unchecked_mut(pos) = *beta.get_unchecked(row) * v };
         }
-        self.row_norms.fill(0.0);
-        for (&row, &v) in self.structure.row_idx().iter().zip(&self.values) {
-            self.row_norms[row] += v.abs();
+        for (&pos, &a) in self.diagonal.iter().zip(alpha) {
+            values[pos] += a + mu;
         }
+        let row_norms = self.row_norms.as_mut_slice();
+        assert_eq!(row_norms.len(), n);
+        row_norms.fill(0.0);
+        for (&row, &v) in self.structure.row_idx().iter().zip(values.iter()) {
+            // SAFETY: the structure's rows are `< n` (checked when built).
+            unsafe { *row_norms.get_unchecked_mut(row) += v.abs() };
+        }
+        self.norm = max_abs(row_norms);
     }
 
     /// Factorizes the assembled matrix and overwrites `rhs` with the
@@ -304,16 +332,8 @@ impl NewtonMatrix {
         if let Some(supernodal) = self.supernodal.as_mut().filter(|_| allow_supernodal) {
             return supernodal.factor_and_solve(self.structure.as_ref(), &self.values, rhs);
         }
-        self.rhs_copy.copy_from_slice(rhs);
-        if self.refactor() {
-            let sequence = &mut self.sequences[self.slot];
-            sequence.refactor.solve(rhs, &mut self.scratch);
-            if self.refine(rhs) <= REFACTOR_BACKWARD_ERROR {
-                let sequence = &mut self.sequences[self.slot];
-                sequence.deferred += sequence.refactor.correction_rank();
-                return Ok(Factorization::Refactored);
-            }
-            rhs.copy_from_slice(&self.rhs_copy);
+        if self.refactor() && self.solve_and_check(rhs) {
+            return Ok(Factorization::Refactored);
         }
         self.pivot()?;
         if allow_supernodal
@@ -338,6 +358,61 @@ impl NewtonMatrix {
         }
     }
 
+    /// Factorizes the assembled matrix without solving: with the previous
+    /// pivot sequence where it refactorizes, else by pivoting. A
+    /// refactorization is checked by the first solve with it
+    /// ([`solve_with_last_factors`](Self::solve_with_last_factors) or the
+    /// transposed one), which pivots if its backward error is too large.
+    pub(crate) fn factor(&mut self) -> Result<Factorization, LinearFailure> {
+        if self.n == 0 {
+            return Ok(Factorization::Refactored);
+        }
+        if self.refactor() {
+            self.sequences[self.slot].checked = false;
+            return Ok(Factorization::Refactored);
+        }
+        self.pivot()?;
+        Ok(Factorization::Pivoted)
+    }
+
+    /// Solves with the refactorized factors and checks the backward error
+    /// (after refinement); `false`, with `rhs` restored, if it is too large.
+    fn solve_and_check(&mut self, rhs: &mut [f64]) -> bool {
+        self.rhs_copy.copy_from_slice(rhs);
+        let sequence = &mut self.sequences[self.slot];
+        sequence.refactor.solve(rhs, &mut self.scratch);
+        if self.refine(rhs) <= REFACTOR_BACKWARD_ERROR {
+            let sequence = &mut self.sequences[self.slot];
+            sequence.deferred += sequence.refactor.correction_rank();
+            sequence.checked = true;
+            return true;
+        }
+        rhs.copy_from_slice(&self.rhs_copy);
+        false
+    }
+
+    /// Checks factors from [`factor`](Self::factor) that no solve has
+    /// checked yet, pivoting if they fail: with `rhs` itself (then solved,
+    /// `true`) or, for a transposed solve, a right side of ones (`false`).
+    /// Ones rather than zeros, because `x = 0` passes any check.
+    fn check_factors(&mut self, rhs: &mut [f64], transposed: bool) -> Result<bool, LinearFailure> {
+        if self.sequences[self.slot].checked {
+            return Ok(false);
+        }
+        if transposed {
+            let mut probe = vec![1.0; self.n];
+            if !self.solve_and_check(&mut probe) {
+                self.pivot()?;
+            }
+            return Ok(false);
+        }
+        if self.solve_and_check(rhs) {
+            return Ok(true);
+        }
+        self.pivot()?;
+        Ok(false)
+    }
+
     /// Overwrites `rhs` with the solution for the matrix of the last
     /// successful [`factor_and_solve`](Self::factor_and_solve), without
     /// factorizing again (a chord step). `Err` if there are no reusable
@@ -355,6 +430,9 @@ impl NewtonMatrix {
             || (allow_supernodal && self.supernodal.is_some())
         {
             return Err(LinearFailure::Singular);
+        }
+        if self.check_factors(rhs, false)? {
+            return Ok(());
         }
         self.sequences[self.slot]
             .refactor
@@ -380,6 +458,7 @@ impl NewtonMatrix {
         if !self.sequences[self.slot].refactor.is_loaded() {
             return Err(LinearFailure::Singular);
         }
+        self.check_factors(rhs, true)?;
         self.sequences[self.slot]
             .refactor
             .solve_transposed(rhs, &mut self.scratch);
@@ -433,6 +512,7 @@ impl NewtonMatrix {
     /// refactorization then reuses.
     fn pivot(&mut self) -> Result<(), LinearFailure> {
         self.sequences[self.slot].deferred = 0;
+        self.sequences[self.slot].checked = true;
         self.sequences[self.slot].missing.clear();
         let (cp, ri) = (self.structure.col_ptr(), self.structure.row_idx());
         // NaN counts as nonzero, so that the pivoting LU sees it and fails.
@@ -528,10 +608,21 @@ impl NewtonMatrix {
         r.copy_from_slice(&self.rhs_copy);
         // The other entries are zero.
         let sequence = &self.sequences[self.slot];
-        let (cp, ri) = (&sequence.active_ptr, &sequence.active_row);
+        let (cp, ri, entry) = (
+            &sequence.active_ptr,
+            &sequence.active_row,
+            &sequence.active_entry,
+        );
+        assert!(r.len() == self.n && x.len() == self.n && cp.len() == self.n + 1);
+        debug_assert!(ri.iter().all(|&i| i < self.n));
+        debug_assert!(entry.iter().all(|&k| k < self.values.len()));
         for (j, &xj) in x.iter().enumerate() {
-            for k in cp[j]..cp[j + 1] {
-                r[ri[k]] -= self.values[sequence.active_entry[k]] * xj;
+            let range = cp[j]..cp[j + 1];
+            for (&i, &k) in ri[range.clone()].iter().zip(&entry[range]) {
+                // SAFETY: the active rows are rows of the structure (`< n`)
+                // and the active entries positions in `values`, both taken
+                // from the structure in `pivot`.
+                unsafe { *r.get_unchecked_mut(i) -= *self.values.get_unchecked(k) * xj };
             }
         }
         let rows = self.structure.row_idx();
@@ -540,7 +631,7 @@ impl NewtonMatrix {
         }
         // `f64::max` drops a NaN operand; these maxima must keep it.
         let residual = max_abs(r);
-        let h_norm = max_abs(&self.row_norms);
+        let h_norm = self.norm;
         let x_norm = max_abs(x);
         let b_norm = max_abs(&self.rhs_copy);
         let scale = h_norm * x_norm + b_norm;
@@ -819,6 +910,87 @@ mod tests {
         assert_eq!(first_pivot, Some(DEFERRED_PIVOTING_LIMIT - 1), "{kinds:?}");
         assert_eq!(kinds.last(), Some(&Factorization::Refactored));
         assert_eq!(matrix.sequences[matrix.slot].refactor.correction_rank(), 0);
+    }
+
+    /// Factors from [`NewtonMatrix::factor`] that reused a pivot sequence
+    /// are checked by their first solve (plain or transposed): where the
+    /// reused pivots lost accuracy, that solve pivots and still solves the
+    /// matrix itself; factors that pass stay.
+    #[test]
+    fn unchecked_factors_are_checked_by_their_first_solve() {
+        let n = 3;
+        let entries: Vec<(usize, usize)> =
+            (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).collect();
+        let pattern = JacobianPattern::from_entries(n, &entries).unwrap();
+        let b = [0.5, -1.0, 2.0];
+        for transposed in [false, true] {
+            let mut matrix = NewtonMatrix::new(&pattern, None).unwrap();
+            // Any nonzero pivot is accepted, so that only the check sees
+            // the loss of accuracy.
+            matrix.pivot_tolerance = 0.0;
+            let first = matrix.order[0];
+            let values = |corner: f64| -> Vec<f64> {
+                pattern
+                    .entries()
+                    .map(|(i, j)| match (i, j) {
+                        _ if i == j && i == first => corner,
+                        _ if i == j => 4.0,
+                        _ => 1.0 + 0.5 * (i + 2 * j) as f64,
+                    })
+                    .collect()
+            };
+            let residual = |jac: &[f64], x: &[f64]| -> f64 {
+                let mut r = b.to_vec();
+                for (k, (i, j)) in pattern.entries().enumerate() {
+                    if transposed {
+                        r[j] -= jac[k] * x[i];
+                    } else {
+                        r[i] -= jac[k] * x[j];
+                    }
+                }
+                max_abs(&r)
+            };
+            let solve = |matrix: &mut NewtonMatrix, x: &mut [f64]| {
+                if transposed {
+                    matrix.solve_transposed_with_last_factors(x).unwrap();
+                } else {
+                    matrix.solve_with_last_factors(x, false).unwrap();
+                }
+            };
+            let (n1, b1) = (vec![0.0; n], vec![1.0; n]);
+            matrix.assemble(&n1, &b1, &values(4.0), 0.0);
+            assert_eq!(matrix.factor(), Ok(Factorization::Pivoted));
+            // Accurate reused pivots: refactorized, and kept by the check.
+            let good = values(3.0);
+            matrix.assemble(&n1, &b1, &good, 0.0);
+            assert_eq!(matrix.factor(), Ok(Factorization::Refactored));
+            let mut x = b;
+            solve(&mut matrix, &mut x);
+            assert!(residual(&good, &x) < 1e-12);
+            assert!(matrix.sequences[matrix.slot].checked);
+            // A vanished pivot, accepted: the factors alone are wrong...
+            let bad = values(1e-13);
+            matrix.assemble(&n1, &b1, &bad, 0.0);
+            assert_eq!(matrix.factor(), Ok(Factorization::Refactored));
+            assert!(!matrix.sequences[matrix.slot].checked);
+            let mut unchecked = b;
+            let mut scratch = vec![0.0; n];
+            let lu = &mut matrix.sequences[matrix.slot].refactor;
+            if transposed {
+                lu.solve_transposed(&mut unchecked, &mut scratch);
+            } else {
+                lu.solve(&mut unchecked, &mut scratch);
+            }
+            assert!(
+                residual(&bad, &unchecked) > 1e-6,
+                "the test needs bad factors"
+            );
+            // ...and the first solve finds out, pivots, and solves.
+            let mut x = b;
+            solve(&mut matrix, &mut x);
+            assert!(residual(&bad, &x) < 1e-12, "{transposed}");
+            assert!(matrix.sequences[matrix.slot].checked);
+        }
     }
 
     /// The transposed solve with the factors of a matrix that needs row

@@ -246,13 +246,16 @@ impl Solver {
     /// (pattern order) where `free[i]`, and row `i` of the identity
     /// elsewhere (a component held at its bound). Its solves
     /// ([`Solver::solve_linearization`]) then cost one triangular solve
-    /// each. It has its own pivot sequence, so it never changes a later
-    /// solve's factorizations.
+    /// each; the first also checks the backward error of factors that
+    /// reused an earlier pivot sequence (and factorizes with pivoting if it
+    /// is too large), which is why no solve happens here. It has its own
+    /// pivot sequence, so it never changes a later solve's factorizations.
     ///
     /// # Errors
     /// Wrong lengths ([`SolverError::DimensionMismatch`],
     /// [`SolverError::PatternMismatch`]), or [`SolverError::SingularLinearization`]
-    /// if the matrix is singular.
+    /// if the matrix is singular (or, found by the first solve, singular
+    /// once its reused pivots are given up).
     pub fn factor_linearization(&mut self, jac: &[f64], free: &[bool]) -> Result<(), SolverError> {
         let n = self.pattern.dim();
         if free.len() != n {
@@ -271,11 +274,9 @@ impl Solver {
         let beta: Vec<f64> = free.iter().map(|&f| if f { 1.0 } else { 0.0 }).collect();
         self.matrix.use_pivot_slot(PivotSlot::Linearization);
         self.matrix.assemble(&alpha, &beta, jac, 0.0);
-        // A right side of ones, not zeros: the solve's backward-error check
-        // is what rejects a reused pivot sequence that lost accuracy, and
-        // with `b = 0` (so `x = 0`) it would accept anything.
-        let mut probe = vec![1.0; n];
-        let result = self.matrix.factor_and_solve(&mut probe, false);
+        // A reused pivot sequence is checked by the first solve (its
+        // backward error), which pivots if it lost accuracy.
+        let result = self.matrix.factor();
         self.matrix.use_pivot_slot(PivotSlot::Newton);
         result
             .map(|_| ())
