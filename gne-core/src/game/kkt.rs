@@ -19,6 +19,7 @@
 use std::sync::Arc;
 
 use crate::element::{DerivativeOrder, ElementOutput};
+use crate::float::all_finite;
 use crate::mcp::{JacobianPattern, Mcp, natural_residual};
 use crate::solver::{Solver, SolverSettings};
 
@@ -1472,6 +1473,10 @@ pub(crate) fn check_finite(
             expected,
             found: v.len(),
         });
+    }
+    // The vectorised pass first; the position only when there is one.
+    if all_finite(v) {
+        return Ok(());
     }
     match v.iter().position(|x| !x.is_finite()) {
         Some(index) => Err(GameError::NonFiniteInput { what, index }),
