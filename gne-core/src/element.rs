@@ -34,6 +34,7 @@ use num_dual::DualNum;
 
 use crate::float::{all_finite, all_finite_parts};
 use crate::jet::{Jet1, Jet2, Probe, Probe2};
+use crate::reserved::Reserved;
 
 /// A vector function of `K` variables with `M` outputs, generic over the
 /// dual-number type so that it can be evaluated for values, gradients and
@@ -93,7 +94,7 @@ const DIRECT_SECOND_ORDER: usize = 4;
 pub struct ElementOutput {
     vars: usize,
     outputs: usize,
-    hessian_vars: Vec<usize>,
+    hessian_vars: Reserved<usize>,
     /// Per variable: its position in `hessian_vars`, or `OUTSIDE`.
     hessian_position: Vec<usize>,
     values: Vec<f64>,
@@ -103,7 +104,7 @@ pub struct ElementOutput {
     /// output depends on variable `j`, of `.1` if a second derivative
     /// involving `j` can be nonzero. Empty if unknown (more than 64 variables,
     /// or another order).
-    sparsity: Vec<(u64, u64)>,
+    sparsity: Reserved<(u64, u64)>,
     /// The nonlinear set the next [`DerivativeOrder::Hessian`] evaluation
     /// expects (bits of variables; 0: none), see [`Self::expect_nonlinear`].
     expected_nonlinear: u64,
@@ -117,12 +118,12 @@ impl ElementOutput {
         Self {
             vars: 0,
             outputs: 0,
-            hessian_vars: Vec::with_capacity(max_vars),
+            hessian_vars: Reserved::with_capacity(max_vars),
             hessian_position: vec![OUTSIDE; max_vars],
             values: vec![0.0; max_outputs],
             jacobian: vec![0.0; max_outputs * max_vars],
             hessians: vec![0.0; max_outputs * max_vars * max_vars],
-            sparsity: Vec::with_capacity(max_outputs),
+            sparsity: Reserved::with_capacity(max_outputs),
             expected_nonlinear: 0,
             found_nonlinear: 0,
         }

@@ -22,6 +22,7 @@ pub mod jet;
 pub mod kinks;
 pub mod mcp;
 pub mod parameter;
+mod reserved;
 pub mod solver;
 
 pub use num_dual;

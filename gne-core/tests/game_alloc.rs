@@ -7,7 +7,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use common::*;
-use gne_core::game::{Game, KktSystem, SharedWeights};
+use gne_core::game::{Game, GameSolver, KktSystem, SharedWeights, Start};
 use gne_core::mcp::Mcp;
 
 struct Counting;
@@ -23,6 +23,10 @@ unsafe impl GlobalAlloc for Counting {
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
 
@@ -54,4 +58,28 @@ fn residual_and_jacobian_do_not_allocate() {
         let v: Vec<u8> = Vec::with_capacity(3);
         assert!(allocations() > before && v.capacity() >= 3);
     }
+}
+
+/// A compiled game solver cloned before it solves (as a controller template
+/// is copied for every race) solves with exactly the allocations of the
+/// original: the clone keeps the memory its solver and evaluation buffers
+/// reserved, instead of growing them inside its first solve.
+#[test]
+fn a_cloned_game_solver_allocates_as_the_original() {
+    let mut original = GameSolver::new(ThreeCars::default());
+    let weights = SharedWeights::normalized(original.structure().unwrap());
+    let clone = original.clone();
+    let solve = |solver: &mut GameSolver<ThreeCars>| {
+        let before = allocations();
+        let eq = solver.solve(&weights, Start::Cold).unwrap();
+        assert!(eq.is_solved());
+        (allocations() - before, eq.report.iterations)
+    };
+    let mut clone = clone;
+    let by_clone = solve(&mut clone);
+    let by_original = solve(&mut original);
+    assert_eq!(
+        by_clone, by_original,
+        "(allocations, iterations): clone, original"
+    );
 }

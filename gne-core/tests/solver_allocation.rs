@@ -176,6 +176,68 @@ fn large_grid_allocations_do_not_grow_with_iterations() {
     );
 }
 
+/// A clone of a solver that has not solved yet (as a game's compiled
+/// template is copied for every controller) keeps the memory the original
+/// reserved: its first solve allocates exactly as the original's does,
+/// instead of growing its vectors inside the solve.
+#[test]
+fn a_clone_allocates_no_more_than_its_original() {
+    let n = 120;
+    let mut entries = Vec::new();
+    for i in 0..n {
+        entries.push((i, i));
+        if i > 0 {
+            entries.push((i, i - 1));
+            entries.push((i - 1, i));
+        }
+        if i >= 7 {
+            entries.push((i, i - 7));
+        }
+    }
+    let pattern = JacobianPattern::from_entries(n, &entries).unwrap();
+    let p = pattern.clone();
+    let mut problem = ClosureMcp::new(
+        vec![0.0; n],
+        vec![f64::INFINITY; n],
+        pattern.clone(),
+        move |z: &[f64], f: &mut [f64]| {
+            for i in 0..n {
+                let left = if i > 0 { z[i - 1] } else { 0.0 };
+                let right = if i + 1 < n { z[i + 1] } else { 0.0 };
+                let far = if i >= 7 { z[i - 7] } else { 0.0 };
+                f[i] = 3.0 * z[i] - left - right + 0.5 * far + z[i].powi(3) - 1.0
+                    + 0.3 * (i % 5) as f64;
+            }
+        },
+        move |z: &[f64], jac: &mut [f64]| {
+            for (k, (r, c)) in p.entries().enumerate() {
+                jac[k] = match r.abs_diff(c) {
+                    0 => 3.0 + 3.0 * z[r] * z[r],
+                    1 => -1.0,
+                    _ => 0.5,
+                };
+            }
+        },
+    )
+    .unwrap();
+    let original = Solver::new(&pattern, without_restarts()).unwrap();
+    let z0 = vec![2.0; n];
+    let first_solve = |mut solver: Solver, problem: &mut ClosureMcp<_, _>| {
+        let before = allocations();
+        let report = solver.solve(problem, &z0).unwrap();
+        assert!(report.is_solved() && report.pivoted_factorizations > 0);
+        (allocations() - before, report.iterations)
+    };
+    let clone = original.clone();
+    let (by_clone, it_clone) = first_solve(clone, &mut problem);
+    let (by_original, it_original) = first_solve(original, &mut problem);
+    assert_eq!(it_clone, it_original);
+    assert_eq!(
+        by_clone, by_original,
+        "first solve: {by_clone} allocations by the clone, {by_original} by the original"
+    );
+}
+
 /// Default settings without restarts, which would turn a 1-iteration limit
 /// into several attempts.
 fn without_restarts() -> SolverSettings {

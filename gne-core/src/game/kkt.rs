@@ -21,6 +21,7 @@ use std::sync::Arc;
 use crate::element::{DerivativeOrder, ElementOutput};
 use crate::float::all_finite;
 use crate::mcp::{JacobianPattern, Mcp, natural_residual};
+use crate::reserved::Reserved;
 use crate::solver::{Solver, SolverSettings};
 
 use super::layout::NONE;
@@ -136,7 +137,7 @@ pub(crate) struct KktAssembly<K> {
     nonlinear_sets: Vec<u64>,
     last_error: Option<(usize, usize)>,
     /// The element's variable values at `last_error`.
-    last_error_inputs: Vec<f64>,
+    last_error_inputs: Reserved<f64>,
     /// Elements that wrote a nonzero outside their probed pattern (in
     /// increasing order, each once): their Jacobian entries there were left
     /// out.
@@ -507,7 +508,7 @@ impl<K: Clone> KktAssembly<K> {
             out,
             hess_row: vec![0.0; max_vars],
             last_error: None,
-            last_error_inputs: Vec::with_capacity(max_vars),
+            last_error_inputs: Reserved::with_capacity(max_vars),
             probe_violations: Vec::new(),
             layout: Arc::new(layout),
             penalties: Vec::new(),
@@ -542,7 +543,7 @@ impl<K: Clone> KktAssembly<K> {
             hess_row: Vec::new(),
             nonlinear_sets: Vec::new(),
             last_error: None,
-            last_error_inputs: Vec::new(),
+            last_error_inputs: Reserved::default(),
             probe_violations: Vec::new(),
             penalties: Vec::new(),
             quadratic_rows: Vec::new(),

@@ -14,6 +14,7 @@ use super::pivoting::PivotingLu;
 use super::refactor::{FactorValues, StaticLu};
 use crate::float::{all_finite, max_abs};
 use crate::mcp::JacobianPattern;
+use crate::reserved::Reserved;
 
 /// Why a Newton system gave no usable solution.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -79,16 +80,16 @@ struct PivotSequence {
     active: Vec<bool>,
     /// The active entries in CSC form, for the pivoting LU, and their
     /// positions in `values`.
-    active_ptr: Vec<usize>,
-    active_row: Vec<usize>,
-    active_val: Vec<f64>,
-    active_entry: Vec<usize>,
+    active_ptr: Reserved<usize>,
+    active_row: Reserved<usize>,
+    active_val: Reserved<f64>,
+    active_entry: Reserved<usize>,
     /// The entries outside the active set.
-    inactive: Vec<usize>,
+    inactive: Reserved<usize>,
     /// The entries outside the active set that are nonzero in the matrix
     /// being factorized (the refactorization's low-rank correction holds
     /// them).
-    missing: Vec<usize>,
+    missing: Reserved<usize>,
     /// Columns of low-rank corrections summed over the refactorizations
     /// since the last pivoting one (see [`DEFERRED_PIVOTING_LIMIT`]).
     deferred: usize,
@@ -105,12 +106,12 @@ impl PivotSequence {
     fn new(n: usize, nnz: usize) -> Self {
         Self {
             active: vec![false; nnz],
-            active_ptr: Vec::with_capacity(n + 1),
-            active_row: Vec::with_capacity(nnz),
-            active_val: Vec::with_capacity(nnz),
-            active_entry: Vec::with_capacity(nnz),
-            inactive: Vec::with_capacity(nnz),
-            missing: Vec::with_capacity(nnz),
+            active_ptr: Reserved::with_capacity(n + 1),
+            active_row: Reserved::with_capacity(nnz),
+            active_val: Reserved::with_capacity(nnz),
+            active_entry: Reserved::with_capacity(nnz),
+            inactive: Reserved::with_capacity(nnz),
+            missing: Reserved::with_capacity(nnz),
             deferred: 0,
             checked: false,
             pivoting: PivotingLu::with_dim(n, 4 * nnz),

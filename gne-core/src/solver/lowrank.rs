@@ -12,6 +12,7 @@
 //! singular only if `M` is.
 
 use crate::float::all_finite;
+use crate::reserved::Reserved;
 
 /// The correction would need more columns than allowed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -29,20 +30,20 @@ pub(crate) struct LowRank {
     n: usize,
     max_rank: usize,
     /// The column `s` of `B` of each column `e_s` of `V`.
-    steps: Vec<usize>,
+    steps: Reserved<usize>,
     /// `U`, dense, column-major `n x rank`.
-    u: Vec<f64>,
+    u: Reserved<f64>,
     /// `Z = B^{-1} U`, column-major `n x rank`.
-    z: Vec<f64>,
+    z: Reserved<f64>,
     /// LU of `C` in place (unit lower `L` below the diagonal), column-major,
     /// with its row interchanges.
-    capacitance: Vec<f64>,
-    swaps: Vec<usize>,
+    capacitance: Reserved<f64>,
+    swaps: Reserved<usize>,
     /// `B^{-T} V`, for transposed solves (computed on demand).
-    z_transposed: Vec<f64>,
+    z_transposed: Reserved<f64>,
     transposed_ready: bool,
     /// Scratch of length `rank`.
-    small: Vec<f64>,
+    small: Reserved<f64>,
 }
 
 impl LowRank {
@@ -54,14 +55,14 @@ impl LowRank {
         Self {
             n,
             max_rank,
-            steps: Vec::with_capacity(max_rank),
-            u: Vec::new(),
-            z: Vec::new(),
-            capacitance: Vec::with_capacity(max_rank * max_rank),
-            swaps: Vec::with_capacity(max_rank),
-            z_transposed: Vec::new(),
+            steps: Reserved::with_capacity(max_rank),
+            u: Reserved::default(),
+            z: Reserved::default(),
+            capacitance: Reserved::with_capacity(max_rank * max_rank),
+            swaps: Reserved::with_capacity(max_rank),
+            z_transposed: Reserved::default(),
             transposed_ready: false,
-            small: Vec::with_capacity(max_rank),
+            small: Reserved::with_capacity(max_rank),
         }
     }
 
@@ -70,7 +71,8 @@ impl LowRank {
     pub(crate) fn reserve(&mut self) {
         let full = self.n * self.max_rank;
         for block in [&mut self.u, &mut self.z, &mut self.z_transposed] {
-            block.reserve(full.saturating_sub(block.len()));
+            let len = block.len();
+            block.reserve(full.saturating_sub(len));
         }
     }
 
@@ -99,7 +101,8 @@ impl LowRank {
                     return Err(RankExceeded);
                 }
                 self.steps.push(step);
-                self.u.resize(self.u.len() + self.n, 0.0);
+                let len = self.u.len() + self.n;
+                self.u.resize(len, 0.0);
                 self.steps.len() - 1
             }
         };

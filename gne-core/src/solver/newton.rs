@@ -14,6 +14,7 @@ use super::{
 };
 use crate::float::all_finite;
 use crate::mcp::{JacobianPattern, Mcp, natural_residual, validate_bounds};
+use crate::reserved::Reserved;
 
 /// A semismooth Newton solver for MCPs with one fixed Jacobian pattern.
 ///
@@ -72,7 +73,7 @@ struct Workspace {
     f_trial: Vec<f64>,
     phi_trial: Vec<f64>,
     kinks: DegenerateScratch,
-    merit_history: Vec<f64>,
+    merit_history: Reserved<f64>,
     /// The iterate with the smallest natural residual of the solve so far
     /// (over all attempts), with `F`, the residual and the merit there.
     best_z: Vec<f64>,
@@ -109,7 +110,7 @@ impl Workspace {
             f_trial: vec![0.0; n],
             phi_trial: vec![0.0; n],
             kinks: DegenerateScratch::with_dim(n),
-            merit_history: Vec::new(),
+            merit_history: Reserved::default(),
             best_z: vec![0.0; n],
             best_f: vec![0.0; n],
             best_residual: f64::INFINITY,

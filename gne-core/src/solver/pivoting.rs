@@ -14,6 +14,7 @@
 //! no allocation once its vectors have grown to the factors' size.
 
 use crate::float::max_keep_nan;
+use crate::reserved::Reserved;
 
 /// Marker for a row that has not been chosen as a pivot yet.
 const UNPIVOTED: usize = usize::MAX;
@@ -32,14 +33,14 @@ pub(crate) struct PivotingLu {
     pub(crate) row_step: Vec<usize>,
     /// Strictly lower part of `L` by step; after [`PivotingLu::factor`]
     /// the rows are steps (during it, original rows).
-    pub(crate) l_ptr: Vec<usize>,
-    pub(crate) l_row: Vec<usize>,
-    pub(crate) l_val: Vec<f64>,
+    pub(crate) l_ptr: Reserved<usize>,
+    pub(crate) l_row: Reserved<usize>,
+    pub(crate) l_val: Reserved<f64>,
     /// Strictly upper part of `U` by step, rows as steps (unsorted), and
     /// its values.
-    pub(crate) u_ptr: Vec<usize>,
-    pub(crate) u_row: Vec<usize>,
-    pub(crate) u_val: Vec<f64>,
+    pub(crate) u_ptr: Reserved<usize>,
+    pub(crate) u_row: Reserved<usize>,
+    pub(crate) u_val: Reserved<f64>,
     /// The pivot of each step (the diagonal of `U`).
     pub(crate) u_diag: Vec<f64>,
     /// Dense column in original row numbering; zero between columns.
@@ -53,11 +54,11 @@ pub(crate) struct PivotingLu {
     preferred: Vec<usize>,
     next_preferred: Vec<usize>,
     /// Reached rows in depth-first postorder.
-    reached: Vec<usize>,
+    reached: Reserved<usize>,
     /// Depth-first search stack (rows) and, per level, the position in
     /// `l_row` of the next child to visit.
-    stack: Vec<usize>,
-    child: Vec<usize>,
+    stack: Reserved<usize>,
+    child: Reserved<usize>,
 }
 
 impl PivotingLu {
@@ -67,21 +68,21 @@ impl PivotingLu {
         Self {
             n,
             row_step: vec![UNPIVOTED; n],
-            l_ptr: Vec::with_capacity(n + 1),
-            l_row: Vec::with_capacity(nnz_hint),
-            l_val: Vec::with_capacity(nnz_hint),
-            u_ptr: Vec::with_capacity(n + 1),
-            u_row: Vec::with_capacity(nnz_hint),
-            u_val: Vec::with_capacity(nnz_hint),
+            l_ptr: Reserved::with_capacity(n + 1),
+            l_row: Reserved::with_capacity(nnz_hint),
+            l_val: Reserved::with_capacity(nnz_hint),
+            u_ptr: Reserved::with_capacity(n + 1),
+            u_row: Reserved::with_capacity(nnz_hint),
+            u_val: Reserved::with_capacity(nnz_hint),
             u_diag: vec![0.0; n],
             x: vec![0.0; n],
             preferred: (0..n).collect(),
             next_preferred: (0..n).collect(),
             mark: vec![0; n],
             stamp: 0,
-            reached: Vec::with_capacity(n),
-            stack: Vec::with_capacity(n),
-            child: Vec::with_capacity(n),
+            reached: Reserved::with_capacity(n),
+            stack: Reserved::with_capacity(n),
+            child: Reserved::with_capacity(n),
         }
     }
 

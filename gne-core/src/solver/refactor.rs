@@ -16,6 +16,7 @@
 
 use super::lowrank::{LowRank, RankExceeded, SingularCapacitance};
 use crate::float::max_keep_nan;
+use crate::reserved::Reserved;
 
 /// Most columns of a refactorization's low-rank correction: replaced
 /// pivots plus columns with entries outside the patterns. Each costs one
@@ -47,7 +48,7 @@ pub(crate) struct StaticLu {
     /// Dense scratch in pivot order; all zero between calls.
     work: Vec<f64>,
     /// One column of `U` while it is sorted by row.
-    sort_scratch: Vec<(usize, f64)>,
+    sort_scratch: Reserved<(usize, f64)>,
     /// Whether a structure is loaded.
     loaded: bool,
 }
@@ -93,7 +94,7 @@ impl StaticLu {
             },
             correction: LowRank::with_dim(n, MAX_CORRECTION_RANK),
             work: vec![0.0; n],
-            sort_scratch: Vec::with_capacity(n),
+            sort_scratch: Reserved::with_capacity(n),
             ..Default::default()
         }
     }
