@@ -41,11 +41,9 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-#[test]
-fn allocations_per_solve_do_not_grow_with_iterations() {
-    // Tridiagonal NCP F(z) = A z + z^3 - 1 on z >= 0 (bounded above on every
-    // third variable), n = 200, with a sparse pattern.
-    let n = 200;
+/// Tridiagonal NCP `F(z) = A z + z^3 - 1` on `z >= 0` (bounded above on
+/// every third variable), with a sparse pattern.
+fn tridiagonal_ncp(n: usize) -> (JacobianPattern, impl gne_core::mcp::Mcp) {
     let mut entries = Vec::new();
     for i in 0..n {
         entries.push((i, i));
@@ -59,7 +57,7 @@ fn allocations_per_solve_do_not_grow_with_iterations() {
     let upper: Vec<f64> = (0..n)
         .map(|i| if i % 3 == 0 { 0.4 } else { f64::INFINITY })
         .collect();
-    let mut problem = ClosureMcp::new(
+    let problem = ClosureMcp::new(
         vec![0.0; n],
         upper,
         pattern.clone(),
@@ -81,6 +79,13 @@ fn allocations_per_solve_do_not_grow_with_iterations() {
         },
     )
     .unwrap();
+    (pattern, problem)
+}
+
+#[test]
+fn allocations_per_solve_do_not_grow_with_iterations() {
+    let n = 200;
+    let (pattern, mut problem) = tridiagonal_ncp(n);
     let mut solver = Solver::new(&pattern, without_restarts()).unwrap();
     let far = vec![5.0; n];
     let report = solver.solve(&mut problem, &far).unwrap();
@@ -182,47 +187,11 @@ fn large_grid_allocations_do_not_grow_with_iterations() {
 /// instead of growing its vectors inside the solve.
 #[test]
 fn a_clone_allocates_no_more_than_its_original() {
-    let n = 120;
-    let mut entries = Vec::new();
-    for i in 0..n {
-        entries.push((i, i));
-        if i > 0 {
-            entries.push((i, i - 1));
-            entries.push((i - 1, i));
-        }
-        if i >= 7 {
-            entries.push((i, i - 7));
-        }
-    }
-    let pattern = JacobianPattern::from_entries(n, &entries).unwrap();
-    let p = pattern.clone();
-    let mut problem = ClosureMcp::new(
-        vec![0.0; n],
-        vec![f64::INFINITY; n],
-        pattern.clone(),
-        move |z: &[f64], f: &mut [f64]| {
-            for i in 0..n {
-                let left = if i > 0 { z[i - 1] } else { 0.0 };
-                let right = if i + 1 < n { z[i + 1] } else { 0.0 };
-                let far = if i >= 7 { z[i - 7] } else { 0.0 };
-                f[i] = 3.0 * z[i] - left - right + 0.5 * far + z[i].powi(3) - 1.0
-                    + 0.3 * (i % 5) as f64;
-            }
-        },
-        move |z: &[f64], jac: &mut [f64]| {
-            for (k, (r, c)) in p.entries().enumerate() {
-                jac[k] = match r.abs_diff(c) {
-                    0 => 3.0 + 3.0 * z[r] * z[r],
-                    1 => -1.0,
-                    _ => 0.5,
-                };
-            }
-        },
-    )
-    .unwrap();
+    let n = 200;
+    let (pattern, mut problem) = tridiagonal_ncp(n);
     let original = Solver::new(&pattern, without_restarts()).unwrap();
-    let z0 = vec![2.0; n];
-    let first_solve = |mut solver: Solver, problem: &mut ClosureMcp<_, _>| {
+    let z0 = vec![5.0; n];
+    let first_solve = |mut solver: Solver, problem: &mut dyn gne_core::mcp::Mcp| {
         let before = allocations();
         let report = solver.solve(problem, &z0).unwrap();
         assert!(report.is_solved() && report.pivoted_factorizations > 0);

@@ -799,6 +799,44 @@ mod tests {
         factorization
     }
 
+    /// A dense 3 x 3 pattern, and values with `corner` on the diagonal of
+    /// the first column eliminated (`first`), 4 elsewhere on it.
+    fn corner_pattern() -> JacobianPattern {
+        let entries: Vec<(usize, usize)> =
+            (0..3).flat_map(|i| (0..3).map(move |j| (i, j))).collect();
+        JacobianPattern::from_entries(3, &entries).unwrap()
+    }
+
+    fn corner_values(pattern: &JacobianPattern, first: usize, corner: f64) -> Vec<f64> {
+        pattern
+            .entries()
+            .map(|(i, j)| match (i, j) {
+                _ if i == j && i == first => corner,
+                _ if i == j => 4.0,
+                _ => 1.0 + 0.5 * (i + 2 * j) as f64,
+            })
+            .collect()
+    }
+
+    /// `|b - J x|_inf`, or `|b - J' x|_inf` with `transposed`.
+    fn residual_norm(
+        pattern: &JacobianPattern,
+        jac: &[f64],
+        x: &[f64],
+        b: &[f64],
+        transposed: bool,
+    ) -> f64 {
+        let mut r = b.to_vec();
+        for (k, (i, j)) in pattern.entries().enumerate() {
+            if transposed {
+                r[j] -= jac[k] * x[i];
+            } else {
+                r[i] -= jac[k] * x[j];
+            }
+        }
+        max_abs(&r)
+    }
+
     /// Entries that were zero when the pivot sequence was chosen, and so
     /// left out of the factors' patterns, are not lost when they become
     /// nonzero: in a few columns the refactorization's low-rank correction
@@ -855,22 +893,10 @@ mod tests {
     /// [`DEFERRED_PIVOTING_LIMIT`] columns.
     #[test]
     fn vanishing_pivots_are_corrected_then_repaired() {
-        let n = 3;
-        let entries: Vec<(usize, usize)> =
-            (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).collect();
-        let pattern = JacobianPattern::from_entries(n, &entries).unwrap();
+        let pattern = corner_pattern();
         let mut matrix = NewtonMatrix::new(&pattern, None).unwrap();
         let first = matrix.order[0];
-        let values = |corner: f64| -> Vec<f64> {
-            pattern
-                .entries()
-                .map(|(i, j)| match (i, j) {
-                    _ if i == j && i == first => corner,
-                    _ if i == j => 4.0,
-                    _ => 1.0 + 0.5 * (i + 2 * j) as f64,
-                })
-                .collect()
-        };
+        let values = |corner: f64| corner_values(&pattern, first, corner);
         // The first column eliminated keeps its diagonal pivot while it is
         // large; then it vanishes.
         assert_eq!(
@@ -884,17 +910,8 @@ mod tests {
         );
         assert_eq!(matrix.sequences[matrix.slot].refactor.correction_rank(), 1);
         let b = [0.5, -1.0, 2.0];
-        let residual = |x: &[f64], transposed: bool| -> f64 {
-            let mut r = b.to_vec();
-            for (k, (i, j)) in pattern.entries().enumerate() {
-                if transposed {
-                    r[j] -= vanishing[k] * x[i];
-                } else {
-                    r[i] -= vanishing[k] * x[j];
-                }
-            }
-            max_abs(&r)
-        };
+        let residual =
+            |x: &[f64], transposed: bool| residual_norm(&pattern, &vanishing, x, &b, transposed);
         let mut x = b;
         matrix.solve_with_last_factors(&mut x, false).unwrap();
         assert!(residual(&x, false) < 1e-12);
@@ -920,9 +937,7 @@ mod tests {
     #[test]
     fn unchecked_factors_are_checked_by_their_first_solve() {
         let n = 3;
-        let entries: Vec<(usize, usize)> =
-            (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).collect();
-        let pattern = JacobianPattern::from_entries(n, &entries).unwrap();
+        let pattern = corner_pattern();
         let b = [0.5, -1.0, 2.0];
         for transposed in [false, true] {
             let mut matrix = NewtonMatrix::new(&pattern, None).unwrap();
@@ -930,27 +945,8 @@ mod tests {
             // the loss of accuracy.
             matrix.pivot_tolerance = 0.0;
             let first = matrix.order[0];
-            let values = |corner: f64| -> Vec<f64> {
-                pattern
-                    .entries()
-                    .map(|(i, j)| match (i, j) {
-                        _ if i == j && i == first => corner,
-                        _ if i == j => 4.0,
-                        _ => 1.0 + 0.5 * (i + 2 * j) as f64,
-                    })
-                    .collect()
-            };
-            let residual = |jac: &[f64], x: &[f64]| -> f64 {
-                let mut r = b.to_vec();
-                for (k, (i, j)) in pattern.entries().enumerate() {
-                    if transposed {
-                        r[j] -= jac[k] * x[i];
-                    } else {
-                        r[i] -= jac[k] * x[j];
-                    }
-                }
-                max_abs(&r)
-            };
+            let values = |corner: f64| corner_values(&pattern, first, corner);
+            let residual = |jac: &[f64], x: &[f64]| residual_norm(&pattern, jac, x, &b, transposed);
             let solve = |matrix: &mut NewtonMatrix, x: &mut [f64]| {
                 if transposed {
                     matrix.solve_transposed_with_last_factors(x).unwrap();
