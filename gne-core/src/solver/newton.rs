@@ -271,10 +271,13 @@ impl Solver {
                 found_nnz: jac.len(),
             });
         }
-        let alpha: Vec<f64> = free.iter().map(|&f| if f { 0.0 } else { 1.0 }).collect();
-        let beta: Vec<f64> = free.iter().map(|&f| if f { 1.0 } else { 0.0 }).collect();
+        // The Newton iteration's weight vectors, free outside a solve.
+        let w = &mut self.work;
+        for ((a, b), &f) in w.alpha.iter_mut().zip(&mut w.beta).zip(free) {
+            (*a, *b) = if f { (0.0, 1.0) } else { (1.0, 0.0) };
+        }
         self.matrix.use_pivot_slot(PivotSlot::Linearization);
-        self.matrix.assemble(&alpha, &beta, jac, 0.0);
+        self.matrix.assemble(&w.alpha, &w.beta, jac, 0.0);
         // A reused pivot sequence is checked by the first solve (its
         // backward error), which pivots if it lost accuracy.
         let result = self.matrix.factor();
