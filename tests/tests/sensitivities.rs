@@ -733,6 +733,68 @@ mod exact_parameters {
         assert!((d.dx[0] - 10.0 / 22.0).abs() < 1e-10, "{}", d.dx[0]);
     }
 
+    game! {
+        /// `%` of a variable (p), of a parameter (q), and inside an `if` (w);
+        /// `v` reads only `r`, with no `%`.
+        struct Remainders {
+            params { t: f64, u: f64, r: f64, c: f64 }
+            player p { var x; minimize (x % 3.0 - t) * (x % 3.0 - t); }
+            player q { var y; minimize (y - u % 2.0) * (y - u % 2.0); }
+            player w {
+                var z;
+                minimize (z - c) * (z - c) + if c > 0.0 { (z % 5.0) * 0.0 } else { z * 0.0 };
+            }
+            player v { var s; minimize (s - r) * (s - r); }
+        }
+    }
+
+    /// num-dual's hyper-dual numbers, which the exact parameter derivatives
+    /// run on, have no remainder (it panics): an element with a `%` on its
+    /// variables or a parameter is refused with the reason, the others stay
+    /// exact, and the differences of `F` give the derivative.
+    #[test]
+    fn a_remainder_is_refused_not_a_panic() {
+        use gne_core::game::GameError;
+        let mut solver = GameSolver::new(Remainders {
+            t: 0.5,
+            u: 3.25,
+            r: 0.75,
+            c: 0.5,
+        });
+        let w = SharedWeights::normalized(solver.structure().unwrap());
+        let eq = solver
+            .solve(&w, Start::Primal(&[0.2, 1.0, 0.4, 0.0]))
+            .unwrap();
+        assert!(eq.is_solved(), "{:?}", eq.report.status);
+        // x = t, y = u mod 2 = 1.25, z = c, s = r.
+        for (i, x) in [0.5, 1.25, 0.5, 0.75].into_iter().enumerate() {
+            assert!((eq.x[i] - x).abs() < 1e-8, "{:?}", eq.x);
+        }
+        let mut sens = solver
+            .sensitivities(&eq, &SensitivitySettings::default())
+            .unwrap();
+        for (name, element) in [
+            ("t", "p.minimize[0]"),
+            ("u", "q.minimize[0]"),
+            ("c", "w.minimize[0]"),
+        ] {
+            let err = sens.parameter_entry(name, 0).unwrap_err();
+            assert!(
+                matches!(err, GameError::ParameterNotDifferentiable { .. }),
+                "{name}: {err:?}"
+            );
+            assert!(
+                err.to_string().contains(element) && err.to_string().contains('%'),
+                "{err}"
+            );
+        }
+        assert!((sens.parameter_entry("r", 0).unwrap().dx[3] - 1.0).abs() < 1e-12);
+        let d = sens.parameter(0.5, |g, v| g.t = v).unwrap();
+        assert!((d.dx[0] - 1.0).abs() < 1e-8, "{:?}", d.dx);
+        let d = sens.parameter(3.25, |g, v| g.u = v).unwrap();
+        assert!((d.dx[1] - 1.0).abs() < 1e-8, "{:?}", d.dx);
+    }
+
     /// `dx/dA_q` of `Pulled` under each way the budget can bind (hard,
     /// quadratic and exact penalties) against central differences of
     /// re-solves in `A_q`: the weight's right side is read from the

@@ -810,7 +810,8 @@ impl<K: Clone> KktAssembly<K> {
                 }
                 ParameterRead::Opaque => format!(
                     "element `{}` passes it to a function, a cast or an expression whose \
-                     derivative the generated code does not follow",
+                     derivative the generated code does not follow, or takes a `%` of its \
+                     variables or of a parameter",
                     self.labels[plan.element]
                 ),
                 ParameterRead::Unsupported => {

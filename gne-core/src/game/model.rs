@@ -396,7 +396,9 @@ pub enum ParameterRead {
     /// It reads the parameter; the output holds the derivatives.
     Read,
     /// It passes the parameter to a function, a cast or another expression
-    /// whose derivative the generated code cannot follow.
+    /// whose derivative the generated code cannot follow, or it takes a `%`
+    /// of its variables or of a parameter (the hyper-dual numbers of the
+    /// parameter derivatives have no remainder).
     Opaque,
     /// The game provides no derivatives in parameters.
     Unsupported,

@@ -193,6 +193,10 @@ pub struct Analyzer<'a, 's, 'g> {
     pub diff_reads: Vec<String>,
     /// Differentiable parameters read inside calls, casts and the like.
     pub opaque_reads: Vec<String>,
+    /// A `%` on the element's variables or on a differentiable parameter:
+    /// the parameter variant's hyper-dual numbers (num-dual's) have no
+    /// remainder, so the element cannot be differentiated in a parameter.
+    pub remainder: bool,
 }
 
 /// The methods of `f64` that `gne_core::parameter::ParamScalar` has too
@@ -215,12 +219,16 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
             params: Vec::new(),
             diff_reads: Vec::new(),
             opaque_reads: Vec::new(),
+            remainder: false,
         }
     }
 
     /// The differentiable parameters read so far, and how.
     pub fn param_use(&self) -> super::ParamUse {
         let mut opaque = self.opaque_reads.clone();
+        if self.remainder {
+            opaque.extend(self.diff_reads.iter().cloned());
+        }
         opaque.sort();
         opaque.dedup();
         let mut reads: Vec<String> = self
@@ -553,10 +561,16 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
             self.errors.at(b.op, msg);
             return Out::poisoned(e);
         }
+        let mark = self.diff_reads.len();
         let l = self.value(&b.left);
         let r = self.value(&b.right);
         if l.poisoned || r.poisoned {
             return Out::poisoned(e);
+        }
+        if matches!(b.op, BinOp::Rem(_))
+            && (l.class == Class::Dual || r.class == Class::Dual || self.diff_reads.len() > mark)
+        {
+            self.remainder = true;
         }
         // `f64` and dual numbers have no `^`: it was meant as a power.
         if matches!(b.op, BinOp::BitXor(_))
@@ -604,6 +618,12 @@ impl<'a, 's, 'g> Analyzer<'a, 's, 'g> {
         }
         impl VisitMut for Rewrite<'_, '_, '_, '_> {
             fn visit_expr_mut(&mut self, node: &mut Expr) {
+                // Unanalysed, so any `%` in it counts (see `remainder`).
+                if let Expr::Binary(b) = node
+                    && matches!(b.op, BinOp::Rem(_) | BinOp::RemAssign(_))
+                {
+                    self.an.remainder = true;
+                }
                 if let Some(out) = self.an.reference(node) {
                     self.poisoned |= out.poisoned;
                     self.dual = true;
