@@ -1,7 +1,8 @@
 //! A vector whose clone keeps the memory reserved in the original.
 //!
 //! `Vec::clone` allocates only the length. A solver is compiled once and
-//! cloned for every use (a controller per race, a twin per worker), and
+//! cloned for every use (the study copies a compiled template for every car
+//! and race), and
 //! its scratch vectors are reserved up front so that no solve allocates:
 //! cloned as plain vectors, they would grow inside the clone's first solve.
 //! The fields that rely on reserved memory are [`Reserved`].
