@@ -2,9 +2,9 @@
 //!
 //! `Vec::clone` allocates only the length. A solver is compiled once and
 //! cloned for every use (the study copies a compiled template for every car
-//! and race), and
-//! its scratch vectors are reserved up front so that no solve allocates:
-//! cloned as plain vectors, they would grow inside the clone's first solve.
+//! and race), and its scratch vectors are reserved up front so that no
+//! solve allocates: cloned as plain vectors, they would grow inside the
+//! clone's first solve.
 //! The fields that rely on reserved memory are [`Reserved`].
 
 use std::ops::{Deref, DerefMut};
