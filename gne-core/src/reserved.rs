@@ -58,12 +58,6 @@ impl<'a, T> IntoIterator for &'a mut Reserved<T> {
     }
 }
 
-impl<T> From<Vec<T>> for Reserved<T> {
-    fn from(v: Vec<T>) -> Self {
-        Self(v)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
