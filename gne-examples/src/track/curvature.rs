@@ -11,6 +11,7 @@
 //! `s`: the join table covers enough laps around the reduced arc length, and
 //! `theta` gains the lap's turning per lap.
 
+use super::join_window::JoinWindows;
 use super::segment::Segment;
 use super::taylor::{Local, LogisticJet, Powers, logistic_dual, softplus_dual};
 use num_dual::DualNum;
@@ -41,6 +42,8 @@ pub(crate) struct CurvatureProfile {
     base_joins: Vec<f64>,
     /// Tabulated joins (several laps for a circuit), sorted.
     joins: Vec<f64>,
+    /// Where the joins within reach of a point are.
+    windows: JoinWindows,
     jumps: Vec<f64>,
     /// `prefix_jump[j] = sum_{k < j} J_k`.
     prefix_jump: Vec<f64>,
@@ -113,6 +116,7 @@ impl CurvatureProfile {
             kappa_left,
             period,
             base_joins: base,
+            windows: JoinWindows::new(&joins, reach),
             joins,
             jumps,
             prefix_jump,
@@ -147,9 +151,7 @@ impl CurvatureProfile {
     /// Window `[lo, hi)` of joins within reach of `x`.
     #[inline]
     fn window(&self, x: f64) -> (usize, usize) {
-        let lo = self.joins.partition_point(|&b| b < x - self.reach);
-        let hi = lo + self.joins[lo..].partition_point(|&b| b <= x + self.reach);
-        (lo, hi)
+        self.windows.window(&self.joins, x)
     }
 
     /// Kappa coefficients and `F(x)` at a reduced arc length `x`.

@@ -36,6 +36,7 @@
 
 mod centerline;
 mod curvature;
+mod join_window;
 mod segment;
 mod taylor;
 
