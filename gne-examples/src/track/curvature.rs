@@ -34,7 +34,6 @@ pub(crate) struct Period {
 pub(crate) struct CurvatureProfile {
     width: f64,
     inv_width: f64,
-    reach: f64,
     /// Curvature left of every tabulated join.
     kappa_left: f64,
     period: Option<Period>,
@@ -112,7 +111,6 @@ impl CurvatureProfile {
         let mut profile = Self {
             width,
             inv_width: 1.0 / width,
-            reach,
             kappa_left,
             period,
             base_joins: base,
