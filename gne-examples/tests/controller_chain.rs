@@ -480,6 +480,7 @@ fn cars_that_believe_the_same_alpha_share_one_solve_and_race_as_apart() {
         Ok(Box::new(controller) as Box<dyn CarController>)
     });
     let shared = GameControllers::new(horizon);
+    let mut first_times = Vec::new();
     for (scenario, twins) in [(0, true), (1, false)] {
         let a = run_one(&config, scenario, 0, &shared).unwrap();
         let b = run_one(&config, scenario, 0, &apart).unwrap();
@@ -490,5 +491,13 @@ fn cars_that_believe_the_same_alpha_share_one_solve_and_race_as_apart() {
         // same time for both, every period.
         let same_time = a.outcome.solve_times_s.iter().all(|t| t[0] == t[1]);
         assert_eq!(same_time, twins, "scenario {scenario}");
+        first_times.push(a.outcome.solve_times_s[0]);
     }
+    // B's opponent believes what A's cars believe, from the same draw: its
+    // first period is A's solve, reused (`ControllerTemplate`), and reports
+    // that solve's time; B's ego solves its own. The race above is the one
+    // the controllers of their own drive all the same.
+    let (ego, opponent) = (config.race.ego, config.race.opponent());
+    assert_eq!(first_times[1][opponent], first_times[0][opponent]);
+    assert_ne!(first_times[1][ego], first_times[0][ego]);
 }

@@ -4,6 +4,7 @@
 
 use std::cell::RefCell;
 use std::rc::Rc;
+use std::sync::Arc;
 use std::time::Instant;
 
 use gne_core::game::{
@@ -11,6 +12,7 @@ use gne_core::game::{
 };
 use gne_core::solver::Restart;
 
+use super::first_period::{FirstPeriod, FirstPeriodKey, FirstPeriods};
 use super::game::{RELAXED_PENALTY, RacingGame};
 use super::plan::{first_input, shift_primal, shifted_start, zero_input_rollout};
 use crate::sim::{CarController, ControlStep, ControllerError, JointState, SolveOutcome};
@@ -65,6 +67,10 @@ pub struct GameController {
     plan: Option<Vec<f64>>,
     /// The exact solver's own iteration limit (its last start's).
     max_iterations: usize,
+    /// The controller has not planned yet: its solvers are as compiled.
+    fresh: bool,
+    /// First periods solved by the copies of this controller's template.
+    first_periods: Option<Arc<FirstPeriods>>,
 }
 
 impl GameController {
@@ -90,6 +96,8 @@ impl GameController {
             last_exact: None,
             plan: None,
             max_iterations,
+            fresh: true,
+            first_periods: None,
         })
     }
 
@@ -220,6 +228,13 @@ impl GameController {
 /// the two solvers again. The template itself never controls, so every
 /// copy starts as new.
 ///
+/// Copies share their first periods: a copy whose first period has the
+/// belief and joint state of one another copy already solved continues
+/// from a clone of that copy's state (the same numbers: the same solve
+/// from the same fresh solvers) and reports that solve's outcome and
+/// measured time. In a study, scenario B's opponent reuses scenario A's
+/// first solve this way.
+///
 /// ```
 /// use gne_examples::bicycle::initial_state;
 /// use gne_examples::racing::{ControllerTemplate, GameController, RacingGame};
@@ -248,6 +263,7 @@ impl ControllerTemplate {
     pub fn new(game: RacingGame) -> Result<Self, GameError> {
         let mut controller = GameController::new(game, 0, 1.0)?;
         controller.relaxed.structure()?;
+        controller.first_periods = Some(Arc::new(FirstPeriods::default()));
         Ok(Self { controller })
     }
 
@@ -331,9 +347,44 @@ impl GameController {
         &mut self,
         states: &JointState,
     ) -> Result<(SolveOutcome, f64), ControllerError> {
+        // A copy of a template in its first period takes the state another
+        // copy reached from the same belief and states (the same solve).
+        let shared = match (&self.first_periods, self.fresh) {
+            (Some(periods), true) => Some((
+                Arc::clone(periods),
+                FirstPeriodKey::new(self.alpha(), states),
+            )),
+            _ => None,
+        };
+        self.fresh = false;
+        if let Some(hit) = shared.as_ref().and_then(|(periods, key)| periods.get(key)) {
+            self.resume(hit.controller);
+            return Ok((hit.outcome, hit.solve_time_s));
+        }
         let began = Instant::now();
         let outcome = self.replan(states).map_err(ControllerError::new)?;
-        Ok((outcome, began.elapsed().as_secs_f64()))
+        let solve_time_s = began.elapsed().as_secs_f64();
+        if let Some((periods, key)) = shared {
+            // Without its link to the list: no reference cycle.
+            let mut controller = self.clone();
+            controller.first_periods = None;
+            let entry = FirstPeriod {
+                controller,
+                outcome,
+                solve_time_s,
+            };
+            periods.insert(key, entry);
+        }
+        Ok((outcome, solve_time_s))
+    }
+
+    /// Continues as `other`, a copy of the same template at the end of its
+    /// first period, keeping this controller's car and template link.
+    fn resume(&mut self, other: GameController) {
+        let (car, first_periods) = (self.car, self.first_periods.take());
+        *self = other;
+        self.car = car;
+        self.first_periods = first_periods;
     }
 
     /// Car `car`'s first input of the current plan, zero without one.

@@ -4,6 +4,7 @@
 pub mod adaptive;
 pub mod closed_loop;
 pub mod controller;
+mod first_period;
 pub mod game;
 pub mod plan;
 pub mod select;
