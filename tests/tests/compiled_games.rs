@@ -3,7 +3,7 @@
 //! full structure says, and a `GameSolver` that keeps its compilation
 //! across parameter updates and refuses a new shape.
 
-use gne_core::game::{Game, GameError, GameSolver, KktRow, SharedWeights, Start};
+use gne_core::game::{Game, GameError, GameSolver, KktRow, SharedTail, SharedWeights, Start};
 use gne_tests::features::Features;
 use gne_tests::racing::{Racing, RacingKey};
 
@@ -268,4 +268,48 @@ fn a_shifted_start_moves_every_stage_and_multiplier_one_stage_on() {
         "{} iterations",
         warm.report.iterations
     );
+}
+
+/// `SharedTail::KeepTerminal` changes exactly one thing: the shared
+/// constraint's stage before the last keeps its own multiplier instead of
+/// taking the last stage's; everything else is the plain shift.
+#[test]
+fn keeping_the_shared_terminal_changes_only_the_stage_before_the_last() {
+    let n = 5;
+    let mut solver = GameSolver::new(Racing::example(n));
+    let s = solver.structure().unwrap().clone();
+    let w = SharedWeights::per_player(&s, &[1.0, 0.5]).unwrap();
+    let mut first = solver.solve(&w, Start::Cold).unwrap();
+    assert!(first.is_solved());
+    // Distinct multipliers everywhere, so that every move shows.
+    for (r, z) in first.report.z.iter_mut().enumerate() {
+        *z = 1.0 + r as f64;
+    }
+    let plain = solver.shifted_start(&first).unwrap();
+    let kept = solver
+        .shifted_start_with(&first, SharedTail::KeepTerminal)
+        .unwrap();
+    let (old, layout) = (first.z(), first.layout());
+    let mut changed = Vec::new();
+    for r in 0..layout.dim() {
+        if plain[r] == kept[r] {
+            continue;
+        }
+        let KktRow::Shared { element, .. } = layout.row(&s, r) else {
+            panic!("row {r} ({:?}) differs", layout.row(&s, r));
+        };
+        changed.push(s.elements[element].key);
+        assert_eq!(kept[r], old[r], "keeps its own value");
+    }
+    // The collision constraint binds at stages 1..=n; stage n - 1 keeps its
+    // own multiplier.
+    assert_eq!(changed, vec![RacingKey::Shared0 { k: n - 1 }]);
+    let row = |k: usize| {
+        let e = element_of(&s, &RacingKey::Shared0 { k }).unwrap();
+        (layout.sigma_range())
+            .find(|&r| matches!(layout.row(&s, r), KktRow::Shared { element, .. } if element == e))
+            .unwrap()
+    };
+    assert_eq!(kept[row(n)], old[row(n)], "the last stage repeats");
+    assert_eq!(plain[row(n - 1)], old[row(n)], "the plain shift moves it");
 }

@@ -115,6 +115,7 @@ pub use model::{
 pub use penalty::SharedPenalty;
 pub use sensitivity::{Adjoint, ComponentState, Derivative, Sensitivities, SensitivitySettings};
 pub use shape::{GameShape, ShapeValue};
+pub use shift::SharedTail;
 pub use solution::{BlockValues, ElementFailure, GameSolution};
 pub use solve::{GameSolver, GameSolverSettings, Start, solve_game};
 pub use sweep::{

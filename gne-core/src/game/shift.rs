@@ -6,12 +6,42 @@
 //! "the same one, a stage later" is the element of the same kind and size
 //! that reads exactly the shifted variables (the dynamics of stage `k + 1`,
 //! the collision constraint at stage `k + 1`). Whatever has no successor
-//! (the last stage) keeps its values: it repeats.
+//! (the last stage) keeps its values: it repeats. [`SharedTail`] says what
+//! a shared constraint's stage before the last takes.
 
 use std::collections::HashMap;
 
 use super::layout::NONE;
 use super::{ElementKind, GameStructure, KktLayout};
+
+/// What a receding-horizon shift puts in the stage before the last of a
+/// shared constraint's multipliers
+/// ([`GameSolver::shifted_start_with`](super::GameSolver::shifted_start_with)).
+///
+/// A shared constraint at the horizon's last stage binds only the last
+/// inputs and no later stage, and its multiplier there is often unlike the
+/// others (in the racing game's collision constraint it is zero where the
+/// stages before it carry 0.5-1). Shifted like every other multiplier, that
+/// terminal value lands on a stage that is now interior.
+///
+/// ```
+/// use gne_core::game::SharedTail;
+/// assert_eq!(SharedTail::default(), SharedTail::Shift);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+pub enum SharedTail {
+    /// Every stage takes the next stage's multipliers, the last repeats:
+    /// the same rule as for every other multiplier.
+    #[default]
+    Shift,
+    /// The stage before the last keeps its own multipliers (it repeats the
+    /// stage before it after the shift) and the last keeps the terminal
+    /// ones. On the racing game's closed loop (`gne study --races 100`,
+    /// seeds 0-2) it takes 8% fewer Newton iterations than
+    /// [`SharedTail::Shift`]; the same rule for the private multipliers took
+    /// more (docs/performance.md, fourteenth round).
+    KeepTerminal,
+}
 
 /// How a game's variables and elements move one stage on.
 #[derive(Debug, Clone)]
@@ -23,6 +53,8 @@ pub(crate) struct StageShift {
     next_element: Vec<Option<usize>>,
     /// For each element: its number of outputs (multipliers).
     outputs: Vec<usize>,
+    /// For each element: it is a shared constraint.
+    shared: Vec<bool>,
 }
 
 impl StageShift {
@@ -61,11 +93,16 @@ impl StageShift {
             next_var,
             next_element,
             outputs: structure.elements.iter().map(|e| e.outputs).collect(),
+            shared: structure
+                .elements
+                .iter()
+                .map(|e| matches!(e.kind, ElementKind::Shared))
+                .collect(),
         }
     }
 
     /// `z` (a KKT vector over `layout`) moved one stage earlier into `out`.
-    pub(crate) fn apply(&self, layout: &KktLayout, z: &[f64], out: &mut [f64]) {
+    pub(crate) fn apply(&self, layout: &KktLayout, z: &[f64], out: &mut [f64], tail: SharedTail) {
         out.copy_from_slice(z);
         for zi in layout.primal_range() {
             let v = layout.var_of_z(zi).expect("primal entry");
@@ -79,6 +116,12 @@ impl StageShift {
             let (m, Some(next)) = (layout.element_mult(e), *next) else {
                 continue;
             };
+            if tail == SharedTail::KeepTerminal
+                && self.shared[e]
+                && self.next_element[next].is_none()
+            {
+                continue;
+            }
             let mn = layout.element_mult(next);
             if m == NONE || mn == NONE {
                 continue;

@@ -7,7 +7,7 @@ use std::ops::ControlFlow;
 use crate::solver::{IterationRecord, SolveStatus, Solver, SolverSettings};
 
 use super::kkt::KktAssembly;
-use super::shift::StageShift;
+use super::shift::{SharedTail, StageShift};
 use super::{
     Game, GameError, GameShape, GameSolution, GameStructure, KktSystem, SharedPenalty,
     SharedWeights, validate_bounds,
@@ -148,7 +148,11 @@ impl<K: Clone> Cache<K> {
     }
 
     /// `previous` (a solution of this shape) moved one stage earlier.
-    fn shifted(&mut self, previous: &GameSolution) -> Result<Vec<f64>, GameError> {
+    fn shifted(
+        &mut self,
+        previous: &GameSolution,
+        tail: SharedTail,
+    ) -> Result<Vec<f64>, GameError> {
         let layout = self.asm.layout();
         let z = previous.z();
         super::kkt::check_finite("shifted start z", z, layout.dim())?;
@@ -162,7 +166,7 @@ impl<K: Clone> Cache<K> {
         let structure = &self.structure;
         let shift = self.shift.get_or_insert_with(|| StageShift::new(structure));
         let mut out = vec![0.0; z.len()];
-        shift.apply(layout, z, &mut out);
+        shift.apply(layout, z, &mut out, tail);
         Ok(out)
     }
 
@@ -421,8 +425,24 @@ impl<G: Game> GameSolver<G> {
     /// # Errors
     /// As [`GameSolver::structure`]; a solution of another shape.
     pub fn shifted_start(&mut self, previous: &GameSolution) -> Result<Vec<f64>, GameError> {
+        self.shifted_start_with(previous, SharedTail::Shift)
+    }
+
+    /// [`GameSolver::shifted_start`] with the shared constraints' last
+    /// stages filled as `tail` says.
+    ///
+    /// # Errors
+    /// As [`GameSolver::shifted_start`].
+    pub fn shifted_start_with(
+        &mut self,
+        previous: &GameSolution,
+        tail: SharedTail,
+    ) -> Result<Vec<f64>, GameError> {
         self.refresh()?;
-        self.cache.as_mut().expect("refreshed").shifted(previous)
+        self.cache
+            .as_mut()
+            .expect("refreshed")
+            .shifted(previous, tail)
     }
 
     /// [`certify_solution`](super::certify_solution) on the compiled
@@ -651,7 +671,7 @@ impl<G: Game> GameSolver<G> {
             _ => {}
         }
         let shifted = match start {
-            Start::Shifted(previous) => Some(cache.shifted(previous)?),
+            Start::Shifted(previous) => Some(cache.shifted(previous, SharedTail::Shift)?),
             _ => None,
         };
         cache.with_system(game, |system, solver, structure| {

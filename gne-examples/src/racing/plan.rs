@@ -3,7 +3,7 @@
 //! closed-loop warm start), built as the game's typed profile
 //! ([`RacingGameProfile`]) and written out with [`RacingGame::primal`].
 
-use gne_core::game::{GameError, GameSolution, GameSolver};
+use gne_core::game::{GameError, GameSolution, GameSolver, SharedTail};
 
 use super::game::{RacingGame, RacingGameCarProfile, RacingGameProfile};
 use crate::bicycle::rk4_step;
@@ -118,7 +118,11 @@ pub fn first_input(game: &RacingGame, x: &[f64], car: usize) -> Result<[f64; 2],
 /// receding-horizon shift ([`GameSolver::shifted_start`]: every stage and
 /// every element's multipliers one stage earlier, the last repeating), with
 /// the primal part as in [`shift_primal`] (the last state propagated with
-/// the model).
+/// the model), and the collision constraint's last stage kept at the
+/// terminal ([`SharedTail::KeepTerminal`]). Its multiplier there is
+/// about zero where the stages before carry 0.5-1; shifted, that zero
+/// landed on an interior stage, and the L-track bench's warm solve took 8
+/// iterations and 18 residuals instead of 5 and 7.
 ///
 /// # Errors
 /// As [`GameSolver::shifted_start`].
@@ -126,7 +130,7 @@ pub fn shifted_start(
     solver: &mut GameSolver<RacingGame>,
     previous: &GameSolution,
 ) -> Result<Vec<f64>, GameError> {
-    let mut z = solver.shifted_start(previous)?;
+    let mut z = solver.shifted_start_with(previous, SharedTail::KeepTerminal)?;
     let primal = previous.layout().primal_range();
     let mut x = previous.x.clone();
     shift_primal(solver.game(), &mut x)?;
