@@ -28,7 +28,7 @@ use super::{ElementKind, GameStructure, KktLayout};
 /// use gne_core::game::SharedTail;
 /// assert_eq!(SharedTail::default(), SharedTail::Shift);
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SharedTail {
     /// Every stage takes the next stage's multipliers, the last repeats:
     /// the same rule as for every other multiplier.

@@ -39,10 +39,9 @@ pub(crate) struct CurvatureProfile {
     period: Option<Period>,
     /// The joins of one lap (or of the open track), in `[0, L)`.
     base_joins: Vec<f64>,
-    /// Tabulated joins (several laps for a circuit), sorted.
-    joins: Vec<f64>,
-    /// Where the joins within reach of a point are.
-    windows: JoinWindows,
+    /// Tabulated joins (several laps for a circuit), sorted, and where
+    /// those within reach of a point are.
+    joins: JoinWindows,
     jumps: Vec<f64>,
     /// `prefix_jump[j] = sum_{k < j} J_k`.
     prefix_jump: Vec<f64>,
@@ -114,8 +113,7 @@ impl CurvatureProfile {
             kappa_left,
             period,
             base_joins: base,
-            windows: JoinWindows::new(&joins, reach),
-            joins,
+            joins: JoinWindows::new(joins, reach),
             jumps,
             prefix_jump,
             prefix_moment,
@@ -149,7 +147,7 @@ impl CurvatureProfile {
     /// Window `[lo, hi)` of joins within reach of `x`.
     #[inline]
     fn window(&self, x: f64) -> (usize, usize) {
-        self.windows.window(&self.joins, x)
+        self.joins.window(x)
     }
 
     /// Kappa coefficients and `F(x)` at a reduced arc length `x`.
@@ -162,7 +160,7 @@ impl CurvatureProfile {
         let (iw, iw2) = (self.inv_width, self.inv_width * self.inv_width);
         for j in lo..hi {
             let jump = self.jumps[j];
-            let jet = LogisticJet::at((x - self.joins[j]) * iw);
+            let jet = LogisticJet::at((x - self.joins.joins()[j]) * iw);
             k[0] += jump * jet.sigma;
             k[1] += jump * jet.d1 * iw;
             k[2] += jump * jet.d2 * iw2;
@@ -259,7 +257,7 @@ impl CurvatureProfile {
         let mut kappa = D::from(saturated);
         let mut f = x * saturated - self.prefix_moment[lo];
         for j in lo..hi {
-            let z = (x - self.joins[j]) * self.inv_width;
+            let z = (x - self.joins.joins()[j]) * self.inv_width;
             kappa += logistic_dual(z) * self.jumps[j];
             f += softplus_dual(z) * (self.jumps[j] * self.width);
         }

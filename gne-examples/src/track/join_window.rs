@@ -17,9 +17,10 @@ const CELLS_PER_REACH: f64 = 8.0;
 /// Most cells of one table; a longer track gets wider cells.
 const MAX_CELLS: usize = 1 << 16;
 
-/// Bounds of the join window by cell.
+/// The sorted joins and the bounds of their window by cell.
 #[derive(Debug, Clone)]
 pub(crate) struct JoinWindows {
+    joins: Vec<f64>,
     reach: f64,
     /// Left end of cell 0, two cells left of the first join's reach.
     start: f64,
@@ -32,9 +33,10 @@ pub(crate) struct JoinWindows {
 
 impl JoinWindows {
     /// The table for `joins` (sorted, finite) and `reach > 0`.
-    pub(crate) fn new(joins: &[f64], reach: f64) -> Self {
+    pub(crate) fn new(joins: Vec<f64>, reach: f64) -> Self {
         let (Some(&first), Some(&last)) = (joins.first(), joins.last()) else {
             return Self {
+                joins,
                 reach,
                 start: 0.0,
                 inv_cell: 0.0,
@@ -54,6 +56,7 @@ impl JoinWindows {
             .map(|k| joins.partition_point(|&b| b <= edge(k) + reach))
             .collect();
         Self {
+            joins,
             reach,
             start,
             inv_cell: 1.0 / cell,
@@ -62,11 +65,17 @@ impl JoinWindows {
         }
     }
 
-    /// `(lo, hi)`: the joins with `b < x - reach` are `..lo`, those with
-    /// `b <= x + reach` are `..hi` (`joins` as given to [`Self::new`];
-    /// `x` finite).
+    /// The joins, sorted.
     #[inline]
-    pub(crate) fn window(&self, joins: &[f64], x: f64) -> (usize, usize) {
+    pub(crate) fn joins(&self) -> &[f64] {
+        &self.joins
+    }
+
+    /// `(lo, hi)`: the joins with `b < x - reach` are `..lo`, those with
+    /// `b <= x + reach` are `..hi` (`x` finite).
+    #[inline]
+    pub(crate) fn window(&self, x: f64) -> (usize, usize) {
+        let joins = self.joins.as_slice();
         let last = self.below.len() - 1;
         // `as` saturates: points left of the table fall in cell 0. Rounding
         // may put `x` one cell off; the bounds span a cell either side.
@@ -104,7 +113,7 @@ mod tests {
             (0..300).map(|k| -7.0 + 0.37 * k as f64).collect(),
         ];
         for joins in &tables {
-            let table = JoinWindows::new(joins, reach);
+            let table = JoinWindows::new(joins.clone(), reach);
             let mut points: Vec<f64> = (0..4000).map(|k| -60.0 + 0.031 * k as f64).collect();
             // Exactly at a reach boundary, and one ulp either side.
             for &b in joins {
@@ -115,7 +124,7 @@ mod tests {
             points.extend([-1e300, 1e300, f64::MIN, f64::MAX, 0.0, -0.0]);
             for x in points {
                 assert_eq!(
-                    table.window(joins, x),
+                    table.window(x),
                     searched(joins, reach, x),
                     "joins {joins:?}, x = {x}"
                 );
@@ -126,11 +135,11 @@ mod tests {
     #[test]
     fn a_long_track_gets_wider_cells_not_a_huge_table() {
         let joins: Vec<f64> = (0..100_000).map(|k| k as f64 * 50.0).collect();
-        let table = JoinWindows::new(&joins, 2.0);
+        let table = JoinWindows::new(joins.clone(), 2.0);
         assert!(table.below.len() <= super::MAX_CELLS + 8);
         for k in 0..20_000 {
             let x = -10.0 + k as f64 * 250.3;
-            assert_eq!(table.window(&joins, x), searched(&joins, 2.0, x));
+            assert_eq!(table.window(x), searched(&joins, 2.0, x));
         }
     }
 }
