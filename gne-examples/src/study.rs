@@ -165,8 +165,10 @@ pub trait ControllerFactory: Sync {
     /// Both cars' controllers for one race (`requests[car]`), which
     /// [`run_one`] asks for. The default makes each with
     /// [`make`](Self::make); a factory may instead return two controllers
-    /// that share work, as long as each gives the inputs it would give
-    /// alone. `Err((car, error))` names the car whose controller failed.
+    /// that share work, as long as each plays what it would play alone: the
+    /// same inputs, or (where a car's game has several solutions to its
+    /// solver's tolerance) another solution of that car's own game, checked
+    /// as such. `Err((car, error))` names the car whose controller failed.
     fn make_pair<'a>(
         &self,
         requests: [&ControllerRequest<'a>; 2],

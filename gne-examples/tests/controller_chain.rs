@@ -20,7 +20,9 @@ use gne_examples::racing::controller::NONMONOTONE_MEMORY;
 use gne_examples::racing::game::{D_SAFE, DEFAULT_HORIZON, DT};
 use gne_examples::racing::plan::zero_input_rollout;
 use gne_examples::racing::sweep::qualitative_initial_states;
-use gne_examples::racing::{GameController, GameControllers, RELAXED_PENALTY, RacingGame};
+use gne_examples::racing::{
+    GameController, GameControllers, RELAXED_PENALTY, RacingGame, paired_controllers,
+};
 use gne_examples::sim::ControllerError;
 use gne_examples::sim::{CarController, ControlStep, JointState, SolveOutcome};
 use gne_examples::study::{
@@ -456,7 +458,9 @@ fn the_command_factory_gives_each_car_its_own_alpha() {
 /// Two cars that believe the same `alpha` share one solve per period
 /// (`GameControllers::make_pair`), and the race is the one that two
 /// controllers of their own drive, period for period; cars that believe
-/// different `alpha`s keep their own.
+/// different `alpha`s solve their own games and share equilibria that
+/// solve both (`paired_controllers`): the same race to the solver's
+/// tolerance.
 #[test]
 fn cars_that_believe_the_same_alpha_share_one_solve_and_race_as_apart() {
     let mut config = StudyConfig::paper(1, 0);
@@ -484,9 +488,20 @@ fn cars_that_believe_the_same_alpha_share_one_solve_and_race_as_apart() {
     for (scenario, twins) in [(0, true), (1, false)] {
         let a = run_one(&config, scenario, 0, &shared).unwrap();
         let b = run_one(&config, scenario, 0, &apart).unwrap();
-        assert_eq!(a.states, b.states, "scenario {scenario}");
-        assert_eq!(a.inputs, b.inputs);
         assert_eq!(a.solves, b.solves);
+        if twins {
+            assert_eq!(a.states, b.states, "scenario {scenario}");
+            assert_eq!(a.inputs, b.inputs);
+        } else {
+            let far = a
+                .states
+                .iter()
+                .zip(&b.states)
+                .flat_map(|(x, y)| x.iter().flatten().zip(y.iter().flatten()))
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+            assert!(far < 1e-6, "scenario {scenario}: states {far} apart");
+        }
         // One solve serves both cars exactly when they are twins: the
         // same time for both, every period.
         let same_time = a.outcome.solve_times_s.iter().all(|t| t[0] == t[1]);
@@ -500,4 +515,54 @@ fn cars_that_believe_the_same_alpha_share_one_solve_and_race_as_apart() {
     let (ego, opponent) = (config.race.ego, config.race.opponent());
     assert_eq!(first_times[1][opponent], first_times[0][opponent]);
     assert_ne!(first_times[1][ego], first_times[0][ego]);
+}
+
+/// Cars of different beliefs (`paired_controllers`): where the collision
+/// constraint does not bind, the second car of a period plays the first
+/// car's equilibrium, which is its own game's (checked against the game
+/// solved here with its own `alpha`); where it binds, the beliefs' games
+/// differ and the second car solves its own, exactly as alone.
+#[test]
+fn a_car_of_another_belief_plays_the_first_cars_equilibrium_only_where_it_solves_its_own() {
+    let track = Track::straight();
+    let alphas = [1.0, 0.05];
+    let controllers = |init: JointState| {
+        [0, 1].map(|car| {
+            GameController::new(
+                RacingGame::new(track.clone(), init, V_MAX, N),
+                car,
+                alphas[car],
+            )
+            .unwrap()
+        })
+    };
+
+    // Far apart: every period the second car adopts, and lands where its
+    // own game's equilibrium is.
+    let mut states = far_apart(&track);
+    let mut pair = paired_controllers(controllers(states));
+    for period in 0..3 {
+        let steps = pair.each_mut().map(|c| c.control(period, &states).unwrap());
+        let own = exact(&track, states, V_MAX, N, alphas[1]);
+        assert!(own.is_solved());
+        assert_eq!(steps[1].outcome, SolveOutcome::Solved);
+        assert_input(&steps[1], input(&own, 1, 0), &format!("period {period}"));
+        states = advance(&track, states, [steps[0].input, steps[1].input]);
+    }
+    assert_eq!(pair.each_ref().map(|c| c.adopted_periods()), [0, 3]);
+
+    // Close: the collision constraint binds (alpha matters), the first
+    // car's equilibrium does not solve the second car's game, and the
+    // second car's solve is the one it makes alone, to the last bit.
+    let init = qualitative_initial_states(&track);
+    let [first, second] = alphas.map(|alpha| exact(&track, init, V_MAX, N, alpha));
+    assert!(first.sigma.iter().any(|&s| s > 1e-3), "{:?}", first.sigma);
+    assert!(gap(input(&first, 1, 0), input(&second, 1, 0)) > 1e-5);
+    let mut pair = paired_controllers(controllers(init));
+    let steps = pair.each_mut().map(|c| c.control(0, &init).unwrap());
+    let mut alone = controllers(init);
+    let alone_step = alone[1].control(0, &init).unwrap();
+    assert_eq!(pair[1].adopted_periods(), 0);
+    assert_eq!(steps[1].input, alone_step.input);
+    assert_input(&steps[1], input(&second, 1, 0), "close");
 }

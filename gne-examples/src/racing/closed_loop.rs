@@ -8,7 +8,9 @@ use crate::study::{ControllerFactory, ControllerRequest, EgoPolicy, StudyConfig,
 use crate::track::TrackDescription;
 
 use super::game::{DEFAULT_HORIZON, RacingGame};
-use super::{AdaptiveController, AdaptiveSettings, ControllerTemplate, twin_controllers};
+use super::{
+    AdaptiveController, AdaptiveSettings, ControllerTemplate, paired_controllers, twin_controllers,
+};
 
 /// Makes a [`GameController`](super::GameController) per car and race: the car solves the racing
 /// game of horizon `horizon` on the study's track with both cars' top
@@ -126,7 +128,9 @@ impl ControllerFactory for GameControllers {
 
     /// Two cars that believe the same `alpha` (neither an adaptive ego)
     /// share one controller ([`twin_controllers`]): they would solve the
-    /// same game from the same start every period.
+    /// same game from the same start every period. Two that believe
+    /// different values share each period's first exact equilibrium where
+    /// it solves the other's game too ([`paired_controllers`]).
     fn make_pair<'a>(
         &self,
         requests: [&ControllerRequest<'a>; 2],
@@ -135,22 +139,28 @@ impl ControllerFactory for GameControllers {
             r.car == r.config.race.ego && r.scenario.policy == EgoPolicy::Adaptive
         };
         let [first, second] = requests;
-        let twins = (first.car, second.car) == (0, 1)
+        let one_race = (first.car, second.car) == (0, 1)
             && std::ptr::eq(first.config, second.config)
             && first.initial == second.initial
-            && first.alpha.to_bits() == second.alpha.to_bits()
             && !adaptive(first)
             && !adaptive(second);
-        if !twins {
+        if !one_race {
             return make_each(self, requests);
         }
         let template = self
             .templates
             .get(first.config, first, self.horizon)
             .map_err(|e| (0, e))?;
-        let controller = template
-            .controller(0, first.alpha, &first.initial)
-            .map_err(|e| (0, ControllerError::new(e)))?;
-        Ok(twin_controllers(controller).map(|c| Box::new(c) as Box<dyn CarController + 'a>))
+        let controller = |r: &ControllerRequest<'_>| {
+            template
+                .controller(r.car, r.alpha, &r.initial)
+                .map_err(|e| (r.car, ControllerError::new(e)))
+        };
+        if first.alpha.to_bits() == second.alpha.to_bits() {
+            let twins = twin_controllers(controller(first)?);
+            return Ok(twins.map(|c| Box::new(c) as Box<dyn CarController + 'a>));
+        }
+        let pair = paired_controllers([controller(first)?, controller(second)?]);
+        Ok(pair.map(|c| Box::new(c) as Box<dyn CarController + 'a>))
     }
 }

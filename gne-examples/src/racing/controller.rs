@@ -101,6 +101,11 @@ impl GameController {
         })
     }
 
+    /// The car this controller drives (0 or 1).
+    pub fn car(&self) -> usize {
+        self.car
+    }
+
     /// The `alpha` this car solves its game with.
     pub fn alpha(&self) -> f64 {
         self.weights.weight(1, 0)
@@ -316,6 +321,25 @@ pub struct Prediction {
     pub degenerate: bool,
 }
 
+/// What one period's [`GameController::timed_replan_with`] did.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Replanned {
+    pub(crate) outcome: SolveOutcome,
+    pub(crate) solve_time_s: f64,
+    /// The candidate solved this car's game and became its plan.
+    pub(crate) adopted: bool,
+}
+
+impl Replanned {
+    fn own(outcome: SolveOutcome, solve_time_s: f64) -> Self {
+        Self {
+            outcome,
+            solve_time_s,
+            adopted: false,
+        }
+    }
+}
+
 /// The solver's default restarts, or none.
 fn set_restarts<G: gne_core::game::Game>(solver: &mut GameSolver<G>, on: bool) {
     solver.settings_mut().solver.restarts = if on {
@@ -347,9 +371,22 @@ impl GameController {
         &mut self,
         states: &JointState,
     ) -> Result<(SolveOutcome, f64), ControllerError> {
+        let period = self.timed_replan_with(states, None)?;
+        Ok((period.outcome, period.solve_time_s))
+    }
+
+    /// [`timed_replan`](Self::timed_replan), first trying `candidate`,
+    /// another car's exact equilibrium from the same `states` (a full KKT
+    /// vector of the same game), as this car's own: it is taken if it
+    /// already solves this car's exact game, with no Newton step.
+    pub(crate) fn timed_replan_with(
+        &mut self,
+        states: &JointState,
+        candidate: Option<&[f64]>,
+    ) -> Result<Replanned, ControllerError> {
         // A copy of a template in its first period takes the state another
         // copy reached from the same belief and states (the same solve).
-        let shared = match (&self.first_periods, self.fresh) {
+        let mut shared = match (&self.first_periods, self.fresh) {
             (Some(periods), true) => Some((
                 Arc::clone(periods),
                 FirstPeriodKey::new(self.alpha(), states),
@@ -359,9 +396,21 @@ impl GameController {
         self.fresh = false;
         if let Some(hit) = shared.as_ref().and_then(|(periods, key)| periods.get(key)) {
             self.resume(hit.controller);
-            return Ok((hit.outcome, hit.solve_time_s));
+            return Ok(Replanned::own(hit.outcome, hit.solve_time_s));
         }
         let began = Instant::now();
+        if let Some(z) = candidate {
+            if self.adopt(states, z).map_err(ControllerError::new)? {
+                return Ok(Replanned {
+                    outcome: SolveOutcome::Solved,
+                    solve_time_s: began.elapsed().as_secs_f64(),
+                    adopted: true,
+                });
+            }
+            // The check evaluated the exact game: what follows is no longer
+            // the solve of fresh solvers that a first period records.
+            shared = None;
+        }
         let outcome = self.replan(states).map_err(ControllerError::new)?;
         let solve_time_s = began.elapsed().as_secs_f64();
         if let Some((periods, key)) = shared {
@@ -375,7 +424,29 @@ impl GameController {
             };
             periods.insert(key, entry);
         }
-        Ok((outcome, solve_time_s))
+        Ok(Replanned::own(outcome, solve_time_s))
+    }
+
+    /// Takes `z` as this period's plan if it solves the exact game at
+    /// `states` with this car's weights as it stands (the solver's
+    /// convergence test at the start, no step).
+    fn adopt(&mut self, states: &JointState, z: &[f64]) -> Result<bool, GameError> {
+        self.exact.update_params(|g| g.init = *states)?;
+        set_restarts(&mut self.exact, false);
+        self.exact.settings_mut().solver.max_iterations = 0;
+        let solution = self.exact.solve(&self.weights, Start::Full(z))?;
+        if !solution.is_solved() {
+            return Ok(false);
+        }
+        self.plan = Some(solution.x.clone());
+        self.last_exact = Some(solution);
+        Ok(true)
+    }
+
+    /// The last period's exact equilibrium (its full KKT vector), if the
+    /// last period solved the exact game.
+    pub(crate) fn exact_plan(&self) -> Option<&GameSolution> {
+        self.last_exact.as_ref()
     }
 
     /// Continues as `other`, a copy of the same template at the end of its
@@ -388,7 +459,7 @@ impl GameController {
     }
 
     /// Car `car`'s first input of the current plan, zero without one.
-    fn planned_input(&self, car: usize) -> Result<[f64; 2], ControllerError> {
+    pub(crate) fn planned_input(&self, car: usize) -> Result<[f64; 2], ControllerError> {
         match self.plan.as_deref() {
             Some(x) => first_input(self.exact.game(), x, car).map_err(ControllerError::new),
             None => Ok([0.0, 0.0]),
