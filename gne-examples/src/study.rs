@@ -32,6 +32,7 @@ mod config;
 mod draw;
 mod grid;
 mod scenario;
+mod scratch;
 mod shard;
 mod store;
 mod summary;
@@ -52,6 +53,7 @@ pub use config::{EgoPolicy, InitialRanges, Scenario, StudyConfig};
 pub use draw::{draw_initial, draw_opponent_alpha};
 pub use grid::{GridCell, GridConfig, GridTable, run_grid};
 pub use scenario::{RaceScenario, TrackName};
+pub use scratch::RaceScratch;
 pub use shard::{Merged, Shard, StoredStudy, merge, read_study, summarize_dir};
 pub use store::{MANIFEST_FILE, RACES_FILE, RaceLine, read_races};
 pub use summary::{
@@ -150,6 +152,8 @@ pub struct ControllerRequest<'a> {
     pub race: usize,
     /// The race's initial joint state.
     pub initial: JointState,
+    /// What the controllers of this race's scenarios share.
+    pub scratch: &'a RaceScratch,
 }
 
 /// Makes a fresh controller per car and race. Shared by the worker
@@ -256,13 +260,25 @@ pub fn unique_lines(config: &StudyConfig, lines: Vec<RaceLine>) -> Vec<RaceLine>
 }
 
 /// Runs race `race` of scenario `scenario` (an index into
-/// `config.scenarios`) and returns its full record: what the study runs for
-/// each line, and how to look at one race in detail.
+/// `config.scenarios`) and returns its full record: how to look at one
+/// race in detail. The study runs each line with [`run_one_in`].
 pub fn run_one(
     config: &StudyConfig,
     scenario: usize,
     race: usize,
     factory: &dyn ControllerFactory,
+) -> Result<RaceRecord, StudyError> {
+    run_one_in(config, scenario, race, factory, &RaceScratch::default())
+}
+
+/// [`run_one`] with `scratch` shared with the controllers of the race's
+/// other scenarios (run one after the other with the same `scratch`).
+pub fn run_one_in(
+    config: &StudyConfig,
+    scenario: usize,
+    race: usize,
+    factory: &dyn ControllerFactory,
+    scratch: &RaceScratch,
 ) -> Result<RaceRecord, StudyError> {
     let sc = config.scenarios.get(scenario).ok_or_else(|| {
         StudyError::Config(format!(
@@ -284,6 +300,7 @@ pub fn run_one(
         scenario: sc,
         race,
         initial,
+        scratch,
     };
     let requests = [request(0), request(1)];
     let [mut car1, mut car2] =
@@ -349,32 +366,43 @@ pub fn run_study(
         .iter()
         .map(|l| (l.scenario.as_str(), l.index))
         .collect();
-    // Race-major order: an interrupted study holds complete pairs.
-    let todo: Vec<(usize, usize)> = (0..config.races)
+    // Race-major order: an interrupted study holds complete pairs. A
+    // race's scenarios run on one worker, in order, sharing one scratch.
+    let todo: Vec<(usize, Vec<usize>)> = (0..config.races)
         .filter(|&race| in_shard(race))
-        .flat_map(|race| (0..config.scenarios.len()).map(move |sc| (sc, race)))
-        .filter(|&(sc, race)| !finished.contains(&(config.scenarios[sc].name.as_str(), race)))
+        .map(|race| {
+            let scenarios = (0..config.scenarios.len())
+                .filter(|&sc| !finished.contains(&(config.scenarios[sc].name.as_str(), race)))
+                .collect();
+            (race, scenarios)
+        })
+        .filter(|(_, scenarios): &(usize, Vec<usize>)| !scenarios.is_empty())
         .collect();
 
     let shard_races = (0..config.races).filter(|&r| in_shard(r)).count();
     let bar = progress_bar(options, shard_races * config.scenarios.len());
     bar.inc(done.len() as u64);
-    let run = |&(sc, race): &(usize, usize)| -> Result<RaceLine, StudyError> {
-        let record = run_one(config, sc, race, factory)?;
-        let line = RaceLine {
-            scenario: config.scenarios[sc].name.clone(),
-            index: race,
-            ego_alpha: config.scenarios[sc].ego_alpha,
-            opponent_alpha: draw_opponent_alpha(config, race),
-            outcome: record.outcome,
-        };
-        if let Some(store) = &store {
-            store.append(&line)?;
+    let run = |(race, scenarios): &(usize, Vec<usize>)| -> Result<Vec<RaceLine>, StudyError> {
+        let scratch = RaceScratch::default();
+        let mut lines = Vec::with_capacity(scenarios.len());
+        for &sc in scenarios {
+            let record = run_one_in(config, sc, *race, factory, &scratch)?;
+            let line = RaceLine {
+                scenario: config.scenarios[sc].name.clone(),
+                index: *race,
+                ego_alpha: config.scenarios[sc].ego_alpha,
+                opponent_alpha: draw_opponent_alpha(config, *race),
+                outcome: record.outcome,
+            };
+            if let Some(store) = &store {
+                store.append(&line)?;
+            }
+            bar.inc(1);
+            lines.push(line);
         }
-        bar.inc(1);
-        Ok(line)
+        Ok(lines)
     };
-    let new: Vec<RaceLine> = match options.jobs {
+    let new: Vec<Vec<RaceLine>> = match options.jobs {
         Some(jobs) => rayon::ThreadPoolBuilder::new()
             .num_threads(jobs)
             .build()
@@ -387,7 +415,10 @@ pub fn run_study(
     };
     bar.finish_and_clear();
 
-    let races = unique_lines(config, done.into_iter().chain(new).collect());
+    let races = unique_lines(
+        config,
+        done.into_iter().chain(new.into_iter().flatten()).collect(),
+    );
     let summary = summarize(config, &races, started.elapsed().as_secs_f64())?;
     Ok(StudyResults { summary, races })
 }

@@ -26,7 +26,8 @@ use gne_examples::racing::{
 use gne_examples::sim::ControllerError;
 use gne_examples::sim::{CarController, ControlStep, JointState, SolveOutcome};
 use gne_examples::study::{
-    ControllerFactory, ControllerRequest, Scenario, StudyConfig, controller_factory, run_one,
+    ControllerFactory, ControllerRequest, RaceScratch, Scenario, StudyConfig, controller_factory,
+    run_one, run_one_in,
 };
 use gne_examples::track::Track;
 use gne_macros::game;
@@ -431,6 +432,7 @@ fn the_command_factory_gives_each_car_its_own_alpha() {
     let horizon = 6;
     let factory = GameControllers::new(horizon);
     let alphas = [config.opponent_alpha, scenario.ego_alpha];
+    let scratch = RaceScratch::default();
     for car in 0..2 {
         let request = ControllerRequest {
             car,
@@ -439,6 +441,7 @@ fn the_command_factory_gives_each_car_its_own_alpha() {
             scenario: &scenario,
             race: 0,
             initial,
+            scratch: &scratch,
         };
         let mut controller = factory.make(&request).unwrap();
         let step = controller.control(0, &initial).unwrap();
@@ -484,9 +487,10 @@ fn cars_that_believe_the_same_alpha_share_one_solve_and_race_as_apart() {
         Ok(Box::new(controller) as Box<dyn CarController>)
     });
     let shared = GameControllers::new(horizon);
+    let scratch = RaceScratch::default();
     let mut first_times = Vec::new();
     for (scenario, twins) in [(0, true), (1, false)] {
-        let a = run_one(&config, scenario, 0, &shared).unwrap();
+        let a = run_one_in(&config, scenario, 0, &shared, &scratch).unwrap();
         let b = run_one(&config, scenario, 0, &apart).unwrap();
         assert_eq!(a.solves, b.solves);
         if twins {
@@ -509,12 +513,18 @@ fn cars_that_believe_the_same_alpha_share_one_solve_and_race_as_apart() {
         first_times.push(a.outcome.solve_times_s[0]);
     }
     // B's opponent believes what A's cars believe, from the same draw: its
-    // first period is A's solve, reused (`ControllerTemplate`), and reports
-    // that solve's time; B's ego solves its own. The race above is the one
-    // the controllers of their own drive all the same.
+    // first period is A's solve, replayed from the race's scratch, and
+    // reports that solve's time; B's ego solves (or checks) its own. The
+    // race above is the one the controllers of their own drive all the
+    // same. Without the shared scratch B's opponent solves again.
     let (ego, opponent) = (config.race.ego, config.race.opponent());
     assert_eq!(first_times[1][opponent], first_times[0][opponent]);
     assert_ne!(first_times[1][ego], first_times[0][ego]);
+    let alone = run_one(&config, 1, 0, &shared).unwrap();
+    assert_ne!(
+        alone.outcome.solve_times_s[0][opponent],
+        first_times[0][opponent]
+    );
 }
 
 /// Cars of different beliefs (`paired_controllers`): where the collision

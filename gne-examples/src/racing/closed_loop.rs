@@ -8,6 +8,7 @@ use crate::study::{ControllerFactory, ControllerRequest, EgoPolicy, StudyConfig,
 use crate::track::TrackDescription;
 
 use super::game::{DEFAULT_HORIZON, RacingGame};
+use super::replay::Replays;
 use super::{
     AdaptiveController, AdaptiveSettings, ControllerTemplate, paired_controllers, twin_controllers,
 };
@@ -22,8 +23,13 @@ use super::{
 /// when each race compiled its own, that was about 2% of `gne study`'s
 /// instructions per race. A copy behaves exactly as a newly built
 /// controller, so the results do not depend on which worker ran which
-/// race. Two cars that believe the same `alpha` share one controller
-/// ([`ControllerFactory::make_pair`]).
+/// race. Two cars that believe the same `alpha` share one controller, two
+/// that believe different values share the equilibria that solve both
+/// cars' games ([`ControllerFactory::make_pair`]), and a controller that
+/// comes to a period the way a controller of an earlier scenario of the
+/// same race did replays that one's equilibrium (the request's
+/// [`RaceScratch`](crate::study::RaceScratch) holds them; module
+/// `racing::replay`).
 #[derive(Debug, Clone)]
 pub struct GameControllers {
     /// The game's horizon `N`.
@@ -113,8 +119,9 @@ impl ControllerFactory for GameControllers {
     ) -> Result<Box<dyn CarController + 'a>, ControllerError> {
         let config = request.config;
         let template = self.templates.get(config, request, self.horizon)?;
+        let replays = request.scratch.get_or_insert_with(Replays::default);
         let controller = template
-            .controller(request.car, request.alpha, &request.initial)
+            .controller_replaying(request.car, request.alpha, &request.initial, replays)
             .map_err(ControllerError::new)?;
         let ego = request.car == config.race.ego;
         if ego && request.scenario.policy == EgoPolicy::Adaptive {
@@ -151,9 +158,10 @@ impl ControllerFactory for GameControllers {
             .templates
             .get(first.config, first, self.horizon)
             .map_err(|e| (0, e))?;
+        let replays = first.scratch.get_or_insert_with(Replays::default);
         let controller = |r: &ControllerRequest<'_>| {
             template
-                .controller(r.car, r.alpha, &r.initial)
+                .controller_replaying(r.car, r.alpha, &r.initial, Arc::clone(&replays))
                 .map_err(|e| (r.car, ControllerError::new(e)))
         };
         if first.alpha.to_bits() == second.alpha.to_bits() {

@@ -12,9 +12,9 @@ use gne_core::game::{
 };
 use gne_core::solver::Restart;
 
-use super::first_period::{FirstPeriod, FirstPeriodKey, FirstPeriods};
 use super::game::{RELAXED_PENALTY, RacingGame};
 use super::plan::{first_input, shift_primal, shifted_start, zero_input_rollout};
+use super::replay::{History, Replay, Replays};
 use crate::sim::{CarController, ControlStep, ControllerError, JointState, SolveOutcome};
 
 /// Iteration limit of every exact start but the last. A closed-loop start
@@ -67,10 +67,10 @@ pub struct GameController {
     plan: Option<Vec<f64>>,
     /// The exact solver's own iteration limit (its last start's).
     max_iterations: usize,
-    /// The controller has not planned yet: its solvers are as compiled.
-    fresh: bool,
-    /// First periods solved by the copies of this controller's template.
-    first_periods: Option<Arc<FirstPeriods>>,
+    /// What it has seen since it was made (or copied from its template).
+    history: History,
+    /// Equilibria solved in this race's scenarios, to replay.
+    replays: Option<Arc<Replays>>,
 }
 
 impl GameController {
@@ -96,8 +96,8 @@ impl GameController {
             last_exact: None,
             plan: None,
             max_iterations,
-            fresh: true,
-            first_periods: None,
+            history: History::default(),
+            replays: None,
         })
     }
 
@@ -233,13 +233,6 @@ impl GameController {
 /// the two solvers again. The template itself never controls, so every
 /// copy starts as new.
 ///
-/// Copies share their first periods: a copy whose first period has the
-/// belief and joint state of one another copy already solved continues
-/// from a clone of that copy's state (the same numbers: the same solve
-/// from the same fresh solvers) and reports that solve's outcome and
-/// measured time. In a study, scenario B's opponent reuses scenario A's
-/// first solve this way.
-///
 /// ```
 /// use gne_examples::bicycle::initial_state;
 /// use gne_examples::racing::{ControllerTemplate, GameController, RacingGame};
@@ -268,7 +261,6 @@ impl ControllerTemplate {
     pub fn new(game: RacingGame) -> Result<Self, GameError> {
         let mut controller = GameController::new(game, 0, 1.0)?;
         controller.relaxed.structure()?;
-        controller.first_periods = Some(Arc::new(FirstPeriods::default()));
         Ok(Self { controller })
     }
 
@@ -295,6 +287,20 @@ impl ControllerTemplate {
         controller.set_alpha(alpha)?;
         controller.exact.update_params(|g| g.init = *initial)?;
         controller.relaxed.update_params(|g| g.init = *initial)?;
+        Ok(controller)
+    }
+
+    /// [`controller`](Self::controller), sharing `replays` (one race's
+    /// equilibria) with the other controllers of the race's scenarios.
+    pub(crate) fn controller_replaying(
+        &self,
+        car: usize,
+        alpha: f64,
+        initial: &JointState,
+        replays: Arc<Replays>,
+    ) -> Result<GameController, GameError> {
+        let mut controller = self.controller(car, alpha, initial)?;
+        controller.replays = Some(replays);
         Ok(controller)
     }
 }
@@ -384,45 +390,33 @@ impl GameController {
         states: &JointState,
         candidate: Option<&[f64]>,
     ) -> Result<Replanned, ControllerError> {
-        // A copy of a template in its first period takes the state another
-        // copy reached from the same belief and states (the same solve).
-        let mut shared = match (&self.first_periods, self.fresh) {
-            (Some(periods), true) => Some((
-                Arc::clone(periods),
-                FirstPeriodKey::new(self.alpha(), states),
-            )),
-            _ => None,
-        };
-        self.fresh = false;
-        if let Some(hit) = shared.as_ref().and_then(|(periods, key)| periods.get(key)) {
-            self.resume(hit.controller);
-            return Ok(Replanned::own(hit.outcome, hit.solve_time_s));
-        }
+        self.history = self.history.then(self.alpha(), states);
+        let replays = self.replays.clone();
         let began = Instant::now();
-        if let Some(z) = candidate {
-            if self.adopt(states, z).map_err(ControllerError::new)? {
-                return Ok(Replanned {
-                    outcome: SolveOutcome::Solved,
-                    solve_time_s: began.elapsed().as_secs_f64(),
-                    adopted: true,
-                });
-            }
-            // The check evaluated the exact game: what follows is no longer
-            // the solve of fresh solvers that a first period records.
-            shared = None;
+        if let Some(replay) = replays.as_ref().and_then(|r| r.get(self.history))
+            && self
+                .adopt(states, &replay.z)
+                .map_err(ControllerError::new)?
+        {
+            return Ok(Replanned::own(SolveOutcome::Solved, replay.solve_time_s));
+        }
+        if let Some(z) = candidate
+            && self.adopt(states, z).map_err(ControllerError::new)?
+        {
+            return Ok(Replanned {
+                outcome: SolveOutcome::Solved,
+                solve_time_s: began.elapsed().as_secs_f64(),
+                adopted: true,
+            });
         }
         let outcome = self.replan(states).map_err(ControllerError::new)?;
         let solve_time_s = began.elapsed().as_secs_f64();
-        if let Some((periods, key)) = shared {
-            // Without its link to the list: no reference cycle.
-            let mut controller = self.clone();
-            controller.first_periods = None;
-            let entry = FirstPeriod {
-                controller,
-                outcome,
+        if let (Some(replays), Some(solution)) = (replays, &self.last_exact) {
+            let replay = Replay {
+                z: Arc::from(solution.z()),
                 solve_time_s,
             };
-            periods.insert(key, entry);
+            replays.insert(self.history, replay);
         }
         Ok(Replanned::own(outcome, solve_time_s))
     }
@@ -447,15 +441,6 @@ impl GameController {
     /// last period solved the exact game.
     pub(crate) fn exact_plan(&self) -> Option<&GameSolution> {
         self.last_exact.as_ref()
-    }
-
-    /// Continues as `other`, a copy of the same template at the end of its
-    /// first period, keeping this controller's car and template link.
-    fn resume(&mut self, other: GameController) {
-        let (car, first_periods) = (self.car, self.first_periods.take());
-        *self = other;
-        self.car = car;
-        self.first_periods = first_periods;
     }
 
     /// Car `car`'s first input of the current plan, zero without one.

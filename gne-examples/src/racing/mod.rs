@@ -4,10 +4,10 @@
 pub mod adaptive;
 pub mod closed_loop;
 pub mod controller;
-mod first_period;
 pub mod game;
 pub mod paired;
 pub mod plan;
+pub(crate) mod replay;
 pub mod select;
 pub mod sweep;
 
