@@ -367,26 +367,31 @@ pub fn run_study(
         .map(|l| (l.scenario.as_str(), l.index))
         .collect();
     // Race-major order: an interrupted study holds complete pairs. A
-    // race's scenarios run on one worker, in order, sharing one scratch.
-    let todo: Vec<(usize, Vec<usize>)> = (0..config.races)
+    // race's scenarios run on one worker, in order, sharing one scratch;
+    // in a race interrupted between its scenarios the stored ones run
+    // again (their lines are not written twice), so that the rest find
+    // the scratch they would have found.
+    let todo: Vec<(usize, Vec<(usize, bool)>)> = (0..config.races)
         .filter(|&race| in_shard(race))
-        .map(|race| {
-            let scenarios = (0..config.scenarios.len())
-                .filter(|&sc| !finished.contains(&(config.scenarios[sc].name.as_str(), race)))
-                .collect();
-            (race, scenarios)
+        .filter_map(|race| {
+            let missing =
+                |sc: usize| !finished.contains(&(config.scenarios[sc].name.as_str(), race));
+            let last = (0..config.scenarios.len()).rev().find(|&sc| missing(sc))?;
+            Some((race, (0..=last).map(|sc| (sc, missing(sc))).collect()))
         })
-        .filter(|(_, scenarios): &(usize, Vec<usize>)| !scenarios.is_empty())
         .collect();
 
     let shard_races = (0..config.races).filter(|&r| in_shard(r)).count();
     let bar = progress_bar(options, shard_races * config.scenarios.len());
     bar.inc(done.len() as u64);
-    let run = |(race, scenarios): &(usize, Vec<usize>)| -> Result<Vec<RaceLine>, StudyError> {
+    let run = |(race, scenarios): &(usize, Vec<(usize, bool)>)| {
         let scratch = RaceScratch::default();
         let mut lines = Vec::with_capacity(scenarios.len());
-        for &sc in scenarios {
+        for &(sc, missing) in scenarios {
             let record = run_one_in(config, sc, *race, factory, &scratch)?;
+            if !missing {
+                continue;
+            }
             let line = RaceLine {
                 scenario: config.scenarios[sc].name.clone(),
                 index: *race,
@@ -400,7 +405,7 @@ pub fn run_study(
             bar.inc(1);
             lines.push(line);
         }
-        Ok(lines)
+        Ok::<_, StudyError>(lines)
     };
     let new: Vec<Vec<RaceLine>> = match options.jobs {
         Some(jobs) => rayon::ThreadPoolBuilder::new()

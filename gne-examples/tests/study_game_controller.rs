@@ -2,10 +2,11 @@
 //! factory: the seam works end to end, and the closed loop is deterministic
 //! (what the study's thread-count independence and resume rely on).
 
-use gne_examples::racing::{GameController, RacingGame};
+use gne_examples::racing::{GameController, GameControllers, RacingGame};
 use gne_examples::sim::{CarController, ControllerError};
 use gne_examples::study::{
-    ControllerRequest, RaceLine, RunOptions, StudyConfig, controller_factory, run_study,
+    ControllerRequest, RACES_FILE, RaceLine, RunOptions, StudyConfig, controller_factory,
+    read_races, run_one, run_study,
 };
 
 /// The lines without the solve times (wall-clock, so never reproducible).
@@ -57,4 +58,47 @@ fn game_controllers_race_deterministically_through_the_study() {
                 .all(|t| *t > 0.0)
         );
     }
+}
+
+/// A race interrupted between its scenarios resumes to the records of the
+/// uninterrupted study: its stored scenario runs again, unwritten, so that
+/// the later one finds the equilibria to replay that it found the first
+/// time (`GameControllers`, `RaceScratch`).
+#[test]
+fn a_race_interrupted_between_its_scenarios_resumes_to_the_same_records() {
+    let mut config = StudyConfig::paper(8, 0);
+    config.race.duration = 2.0;
+    let factory = GameControllers::new(6);
+    let dir = std::env::temp_dir().join(format!("gne-resume-scratch-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let opts = RunOptions {
+        output_dir: Some(dir.clone()),
+        jobs: Some(1),
+        ..Default::default()
+    };
+    let full = run_study(&config, &factory, &opts).unwrap();
+    // "Interrupted" after scenario A of every race.
+    let file = dir.join(RACES_FILE);
+    let kept: String = read_races(&file)
+        .unwrap()
+        .iter()
+        .filter(|l| l.scenario == "A")
+        .map(|l| serde_json::to_string(l).unwrap() + "\n")
+        .collect();
+    std::fs::write(&file, kept).unwrap();
+    let resumed = run_study(&config, &GameControllers::new(6), &opts).unwrap();
+    assert_eq!(
+        without_times(resumed.races),
+        without_times(full.races.clone())
+    );
+    // The test can tell: scenario B run without scenario A before it (no
+    // equilibria to replay) is another race in some of them.
+    let stored_b: Vec<&RaceLine> = full.races.iter().filter(|l| l.scenario == "B").collect();
+    let differs = stored_b.iter().any(|line| {
+        let alone = run_one(&config, 1, line.index, &factory).unwrap();
+        alone.outcome.final_s != line.outcome.final_s
+            || alone.outcome.min_distance != line.outcome.min_distance
+    });
+    assert!(differs, "no race depends on what scenario A left");
+    std::fs::remove_dir_all(&dir).unwrap();
 }
