@@ -253,7 +253,10 @@ fn a_cut_short_last_line_is_dropped_and_its_race_rerun() {
     );
     let calls = AtomicUsize::new(0);
     let resumed = run_study(&config, &lane_keepers(&calls), &opts).unwrap();
-    assert_eq!(calls.load(Ordering::Relaxed), 2, "one race reran");
+    // The cut line is the last scenario of its race (a race's scenarios
+    // run in order): that race reran, its stored first scenario too (for
+    // what the scenarios share, not written again).
+    assert_eq!(calls.load(Ordering::Relaxed), 4, "one race reran");
     assert_eq!(
         without_wall_time(resumed.summary),
         without_wall_time(full.summary)

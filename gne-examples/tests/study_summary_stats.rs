@@ -242,9 +242,11 @@ fn a_shuffled_duplicated_and_cut_short_races_file_resumes_to_the_same_summary() 
 
     let calls = AtomicUsize::new(0);
     let resumed = run_study(&config, &lane_keepers(&calls), &opts).unwrap();
+    // Four scenarios of races rerun, and race 3's stored A before its lost
+    // B (for what a race's scenarios share; not written again).
     assert_eq!(
         calls.load(Ordering::Relaxed),
-        2 * 4,
+        2 * 5,
         "the lost and the cut races rerun"
     );
     assert_eq!(resumed.races, uninterrupted.races);
