@@ -19,7 +19,9 @@
 //! would have found a different one within the tolerance (or a different
 //! one altogether, where its game has several): the pair's inputs are
 //! equilibrium inputs of each car's own game, not bit for bit those it
-//! would compute alone.
+//! would compute alone. It also plays it where its own warm starts would
+//! have failed: over the 10 000-race study scenario B's relaxed fallbacks
+//! fell by a sixth (docs/performance.md, fifteenth round).
 
 use std::cell::RefCell;
 use std::rc::Rc;
