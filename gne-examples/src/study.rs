@@ -343,7 +343,11 @@ fn progress_bar(options: &RunOptions, total: usize) -> ProgressBar {
 ///
 /// Races are independent and drawn from `(seed, index)`, so the results do
 /// not depend on the number of threads, on the order races finish in, or on
-/// how often the study was interrupted and resumed (solve times aside).
+/// how often the study was interrupted and resumed (solve times aside). A
+/// race's scenarios run on one worker, in the configuration's order, with
+/// one [`RaceScratch`] for what their controllers share; a race whose
+/// later scenarios were not stored runs its stored ones again first
+/// (without writing them) so that they leave the same scratch.
 pub fn run_study(
     config: &StudyConfig,
     factory: &dyn ControllerFactory,
