@@ -313,3 +313,83 @@ fn keeping_the_shared_terminal_changes_only_the_stage_before_the_last() {
     assert_eq!(kept[row(n)], old[row(n)], "the last stage repeats");
     assert_eq!(plain[row(n - 1)], old[row(n)], "the plain shift moves it");
 }
+
+/// A start for a longer horizon takes every stage's values from the same
+/// stage of the shorter solution, and the stages past its end from its
+/// last stage: variables by block and component, multipliers by element
+/// key (the dynamics of stage k, the collision constraint at stage k).
+#[test]
+fn an_extended_start_keeps_every_stage_and_repeats_the_last() {
+    let (short_n, long_n) = (3, 6);
+    let mut short = GameSolver::new(Racing::example(short_n));
+    let ss = short.structure().unwrap().clone();
+    let w = SharedWeights::per_player(&ss, &[1.0, 0.5]).unwrap();
+    let mut first = short.solve(&w, Start::Cold).unwrap();
+    assert!(first.is_solved());
+    // Distinct values everywhere, so that every move shows.
+    for (r, z) in first.report.z.iter_mut().enumerate() {
+        *z = 1.0 + r as f64;
+    }
+    let mut long = GameSolver::new(Racing::example(long_n));
+    let ls = long.structure().unwrap().clone();
+    let z = long.extended_start(&ss, &first).unwrap();
+    let long_layout = gne_core::game::KktLayout::new(&ls, &[0, 1]).unwrap();
+    assert_eq!(z.len(), long_layout.dim());
+    let (old, layout) = (first.z(), first.layout());
+    for (b, block) in ls.blocks.iter().enumerate() {
+        let from = &ss.blocks[b];
+        for k in block.stages.clone() {
+            let ks = k.min(from.stages.end - 1);
+            for j in 0..block.dim {
+                let v = block.index(k, j).unwrap();
+                let vs = from.index(ks, j).unwrap();
+                assert_eq!(
+                    z[long_layout.z_of_var(v).unwrap()],
+                    old[layout.z_of_var(vs).unwrap()],
+                    "{}",
+                    ls.describe_var(v)
+                );
+            }
+        }
+    }
+    let rows = |s: &gne_core::game::GameStructure<RacingKey>, l: &gne_core::game::KktLayout| {
+        let mut row_of = std::collections::HashMap::new();
+        for r in l.mu_range().start..l.dim() {
+            let (e, c) = match l.row(s, r) {
+                KktRow::Equality {
+                    element, output, ..
+                }
+                | KktRow::Inequality {
+                    element, output, ..
+                }
+                | KktRow::Shared {
+                    element, output, ..
+                } => (element, output),
+                KktRow::Stationarity { .. } => unreachable!("after the primal rows"),
+            };
+            row_of.insert((s.elements[e].key, c), r);
+        }
+        row_of
+    };
+    let (short_rows, long_rows) = (rows(&ss, layout), rows(&ls, &long_layout));
+    let mut checked = 0;
+    for (&(key, c), &r) in &long_rows {
+        let from = match key {
+            RacingKey::CarSubjectTo0 { i, k } => RacingKey::CarSubjectTo0 {
+                i,
+                k: k.min(short_n - 1),
+            },
+            RacingKey::Shared0 { k } => RacingKey::Shared0 { k: k.min(short_n) },
+            other => panic!("{other:?} has no multipliers"),
+        };
+        assert_eq!(z[r], old[short_rows[&(from, c)]], "{key:?}");
+        checked += 1;
+    }
+    assert_eq!(
+        checked,
+        2 * 6 * long_n + long_n,
+        "every dynamics and collision multiplier"
+    );
+    // A structure that is not the solution's is refused.
+    assert!(long.extended_start(&ls, &first).is_err());
+}

@@ -85,6 +85,7 @@
 mod bounded_lsq;
 mod certificate;
 mod error;
+mod extend;
 mod feasibility;
 mod kkt;
 pub(crate) mod layout;

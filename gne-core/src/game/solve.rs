@@ -445,6 +445,36 @@ impl<G: Game> GameSolver<G> {
             .shifted(previous, tail)
     }
 
+    /// A full start (primal and multipliers) for this solver's game from
+    /// `shorter`, a solution of the same game with a shorter horizon whose
+    /// structure is `shorter_structure` (`shorter_solver.structure()`):
+    /// every variable and every element's multipliers take those of the
+    /// same one at the same stage, and the stages after the shorter
+    /// horizon's last repeat its last, so that a cold solve at a long
+    /// horizon can start from a solve at a short one (a continuation in the
+    /// horizon).
+    ///
+    /// # Errors
+    /// As [`GameSolver::structure`]; non-finite values in `shorter`; a
+    /// solution of another game.
+    pub fn extended_start(
+        &mut self,
+        shorter_structure: &GameStructure<G::Key>,
+        shorter: &GameSolution,
+    ) -> Result<Vec<f64>, GameError> {
+        self.refresh()?;
+        let cache = self.cache.as_ref().expect("refreshed");
+        let from = shorter.layout();
+        super::kkt::check_finite("extended start z", shorter.z(), from.dim())?;
+        super::extend::extend(
+            shorter_structure,
+            from,
+            shorter.z(),
+            &cache.structure,
+            cache.asm.layout(),
+        )
+    }
+
     /// [`certify_solution`](super::certify_solution) on the compiled
     /// structure (with the current parameters' bounds), without building
     /// the structure again.
