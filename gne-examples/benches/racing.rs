@@ -2,7 +2,7 @@
 //! track, alpha = 1, the qualitative examples' initial states, v_max 2.85
 //! for car 1 and 3.0 for car 2), cold from the zero-input rollout and warm
 //! from the previous period's solution shifted by one stage, and cold over
-//! horizons 10 to 80; and one sensitivity `dz*/dalpha` of the cold
+//! horizons 10 to 80, plain and by continuation in the horizon; and one sensitivity `dz*/dalpha` of the cold
 //! solution at N = 10 (its linearization factorized, one solve), which
 //! should cost a small fraction of the solve (`racing/straight_n10_cold`).
 //!
@@ -14,7 +14,7 @@ use gne_core::mcp::Mcp;
 use gne_examples::bicycle::{initial_state, simulate};
 use gne_examples::racing::plan::{first_input, shifted_start, zero_input_rollout};
 use gne_examples::racing::sweep::qualitative_initial_states;
-use gne_examples::racing::{GameController, RacingGame};
+use gne_examples::racing::{GameController, HorizonLadder, LadderSettings, RacingGame};
 use gne_examples::sim::{CarController, SolveOutcome};
 use gne_examples::track::Track;
 
@@ -88,6 +88,33 @@ fn cold(c: &mut Criterion) {
                         .solve(weights, Start::Primal(rollout))
                         .expect("solve")
                 })
+            },
+        );
+    }
+    group.finish();
+}
+
+/// The same cold solves by continuation in the horizon
+/// ([`HorizonLadder`]: N = 10 from the rollout, then each doubled horizon
+/// from the solution below it).
+fn continued(c: &mut Criterion) {
+    let mut group = c.benchmark_group("racing");
+    for n in [20, 40, 80] {
+        let mut built = None;
+        group.bench_function(
+            BenchmarkId::from_parameter(format!("straight_n{n}_continued")),
+            |b| {
+                let ladder = built.get_or_insert_with(|| {
+                    let track = Track::straight();
+                    let init = qualitative_initial_states(&track);
+                    let game = RacingGame::new(track, init, V_MAX, n);
+                    let mut ladder =
+                        HorizonLadder::new(game, LadderSettings::default()).expect("valid game");
+                    let check = ladder.solve(&[1.0, 1.0]).expect("solve");
+                    assert!(check.solution.is_solved() && !check.fell_back, "N = {n}");
+                    ladder
+                });
+                b.iter(|| ladder.solve(&[1.0, 1.0]).expect("solve"))
             },
         );
     }
@@ -192,6 +219,7 @@ fn kkt_jacobian(c: &mut Criterion) {
 criterion_group!(
     benches,
     cold,
+    continued,
     dx_dalpha,
     warm_shifted,
     ltrack_closed_loop,

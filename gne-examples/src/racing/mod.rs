@@ -3,6 +3,7 @@
 
 pub mod adaptive;
 pub mod closed_loop;
+pub mod continuation;
 pub mod controller;
 pub mod game;
 pub mod paired;
@@ -13,6 +14,7 @@ pub mod sweep;
 
 pub use adaptive::{AdaptiveController, AdaptiveSettings};
 pub use closed_loop::GameControllers;
+pub use continuation::{HorizonLadder, LadderSettings};
 pub use controller::{ControllerTemplate, GameController, TwinController, twin_controllers};
 pub use game::{RELAXED_PENALTY, RacingGame};
 pub use paired::{PairedController, paired_controllers};

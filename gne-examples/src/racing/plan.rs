@@ -99,6 +99,31 @@ pub fn shift_primal(game: &RacingGame, x: &mut [f64]) -> Result<(), GameError> {
     Ok(())
 }
 
+/// The primal point of `long` (the same race with a longer horizon) that
+/// follows `x_short`, a plan of `short`: each car keeps the short plan's
+/// inputs, repeats its last input over the added stages, and its states
+/// are integrated from the initial state with the game's model, clipped to
+/// the bounds (the short plan's states where the model reproduces them).
+///
+/// # Errors
+/// As [`RacingGame::profile`] (a plan of another horizon).
+pub fn extended_primal(
+    long: &RacingGame,
+    short: &RacingGame,
+    x_short: &[f64],
+) -> Result<Vec<f64>, GameError> {
+    let plan = short.profile(x_short)?;
+    let car = |c: usize| {
+        let mut u = plan.car[c].u.clone();
+        let last = u.last().copied().unwrap_or([0.0, 0.0]);
+        u.resize(long.horizon, last);
+        long.roll_out(c, u)
+    };
+    long.primal(&RacingGameProfile {
+        car: [car(0), car(1)],
+    })
+}
+
 /// Car `car`'s first planned input `[a, delta]` in the primal point `x`.
 ///
 /// # Errors

@@ -1,0 +1,243 @@
+//! Cold solves at long horizons by continuation in the horizon: solve the
+//! race over a short horizon, start the solve over twice that horizon from
+//! its solution, and so on up to the horizon wanted.
+//!
+//! From the zero-input rollout, the Newton iterations a cold solve needs
+//! grow with the horizon (straight track: 8 at N = 10, 15 at N = 80, most of
+//! them damped), and on curved tracks the solves at N = 40 and beyond fail
+//! more often than not. A solution at a shorter horizon, its inputs kept
+//! and its last input repeated, is a start that already knows the first
+//! stages' active constraints and multipliers: on the benchmark instance
+//! the solve at N = 80 then takes one iteration from the solution at
+//! N = 40, and the whole ladder 10, 20, 40, 80 costs less than half of the
+//! plain cold solve (docs/performance.md, sixteenth round). Where a rung
+//! does not solve within [`LadderSettings::rung_iterations`], the ladder
+//! falls back to the plain cold solve at the horizon wanted, so it never
+//! gives up on a game that the plain solve solves.
+
+use gne_core::game::{
+    GameError, GameSolution, GameSolver, GameSolverSettings, SharedWeights, Start,
+};
+
+use super::game::RacingGame;
+use super::plan::{extended_primal, zero_input_rollout};
+
+/// How a [`HorizonLadder`] climbs.
+///
+/// ```
+/// use gne_examples::racing::continuation::LadderSettings;
+/// let s = LadderSettings::default();
+/// assert_eq!((s.base_horizon, s.rung_iterations), (10, 40));
+/// ```
+#[derive(Debug, Clone)]
+pub struct LadderSettings {
+    /// The shortest horizon, solved cold from the zero-input rollout; each
+    /// rung above doubles it, the last is the horizon wanted. A horizon
+    /// below twice this one is solved cold, without a ladder. Default 10.
+    pub base_horizon: usize,
+    /// Iteration limit of every rung above the first (restarts off): a rung
+    /// that needs more starts the fallback instead. Default 40 (the rungs
+    /// that solve take at most 30 on the straight and curve tracks up to
+    /// N = 80).
+    pub rung_iterations: usize,
+    /// The solver settings of every rung (and of the fallback, in full).
+    pub solver: GameSolverSettings,
+}
+
+impl Default for LadderSettings {
+    fn default() -> Self {
+        Self {
+            base_horizon: 10,
+            rung_iterations: 40,
+            solver: GameSolverSettings::default(),
+        }
+    }
+}
+
+/// One rung's solve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Rung {
+    /// The rung's horizon.
+    pub horizon: usize,
+    /// Newton iterations of its solve.
+    pub iterations: usize,
+    /// Whether it solved.
+    pub solved: bool,
+}
+
+/// What [`HorizonLadder::solve`] found.
+#[derive(Debug, Clone)]
+pub struct LadderSolution {
+    /// The solve at the horizon wanted: the last rung's, or the fallback's.
+    pub solution: GameSolution,
+    /// The rungs solved, in order (the fallback not included).
+    pub rungs: Vec<Rung>,
+    /// Whether the solution is the plain cold solve's, after a rung failed.
+    pub fell_back: bool,
+}
+
+impl LadderSolution {
+    /// Newton iterations over every rung and the fallback.
+    pub fn total_iterations(&self) -> usize {
+        let fallback = if self.fell_back {
+            self.solution.report.iterations
+        } else {
+            0
+        };
+        self.rungs.iter().map(|r| r.iterations).sum::<usize>() + fallback
+    }
+}
+
+/// One solver per rung of horizons, kept between solves (each compiled
+/// once), for cold solves of a racing game at a long horizon.
+///
+/// ```
+/// use gne_examples::racing::RacingGame;
+/// use gne_examples::racing::continuation::{HorizonLadder, LadderSettings};
+/// use gne_examples::racing::sweep::qualitative_initial_states;
+/// use gne_examples::track::Track;
+///
+/// let track = Track::straight();
+/// let init = qualitative_initial_states(&track);
+/// let game = RacingGame::new(track, init, [2.85, 3.0], 20);
+/// let mut ladder = HorizonLadder::new(game, LadderSettings::default()).unwrap();
+/// assert_eq!(ladder.horizons(), vec![10, 20]);
+/// let found = ladder.solve(&[1.0, 1.0]).unwrap();
+/// assert!(found.solution.is_solved());
+/// assert_eq!(found.rungs.len(), 2);
+/// ```
+pub struct HorizonLadder {
+    rungs: Vec<GameSolver<RacingGame>>,
+    settings: LadderSettings,
+}
+
+impl HorizonLadder {
+    /// The ladder up to `game`'s horizon: `game` with horizons `h, 2h, 4h,
+    /// ...` below it (`h` the base horizon), then `game` itself.
+    ///
+    /// # Errors
+    /// [`GameError::Structure`] for a zero base horizon; errors of
+    /// compiling a rung's game.
+    pub fn new(game: RacingGame, settings: LadderSettings) -> Result<Self, GameError> {
+        if settings.base_horizon == 0 {
+            return Err(GameError::Structure(
+                "a horizon ladder needs a base horizon of at least one stage".into(),
+            ));
+        }
+        let mut horizons = vec![game.horizon];
+        while horizons[0] / 2 >= settings.base_horizon {
+            horizons.insert(0, horizons[0] / 2);
+        }
+        let rungs = horizons
+            .into_iter()
+            .map(|h| {
+                let mut g = game.clone();
+                g.horizon = h;
+                let mut solver = GameSolver::with_settings(g, settings.solver.clone());
+                solver.structure()?;
+                Ok(solver)
+            })
+            .collect::<Result<Vec<_>, GameError>>()?;
+        Ok(Self { rungs, settings })
+    }
+
+    /// The rungs' horizons, the last the game's.
+    pub fn horizons(&self) -> Vec<usize> {
+        self.rungs.iter().map(|s| s.game().horizon).collect()
+    }
+
+    /// The game at the horizon wanted.
+    pub fn game(&self) -> &RacingGame {
+        self.rungs.last().expect("at least one rung").game()
+    }
+
+    /// Changes every rung's game the same way (new initial states, say).
+    ///
+    /// # Errors
+    /// As [`GameSolver::update_params`] on any rung; the rungs before it
+    /// keep the change.
+    pub fn update_params(&mut self, f: impl Fn(&mut RacingGame)) -> Result<(), GameError> {
+        for rung in &mut self.rungs {
+            let h = rung.game().horizon;
+            rung.update_params(|g| {
+                f(g);
+                g.horizon = h;
+            })?;
+        }
+        Ok(())
+    }
+
+    /// Solves the game at the horizon wanted with the weights `alphas`
+    /// (one per car, [`SharedWeights::per_player`]): each rung from the one
+    /// below, the first from the zero-input rollout; after a rung that
+    /// fails, the plain cold solve.
+    ///
+    /// # Errors
+    /// Errors of a rung's solve or start (non-finite values, a weight
+    /// that is not positive).
+    pub fn solve(&mut self, alphas: &[f64]) -> Result<LadderSolution, GameError> {
+        let mut rungs = Vec::with_capacity(self.rungs.len());
+        let mut below: Option<GameSolution> = None;
+        let mut last_failed = None;
+        for i in 0..self.rungs.len() {
+            let (done, rest) = self.rungs.split_at_mut(i);
+            let solver = &mut rest[0];
+            let weights = SharedWeights::per_player(solver.structure()?, alphas)?;
+            let solution = match (&below, done.last_mut()) {
+                (Some(short), Some(short_solver)) => {
+                    let mut z = solver.extended_start(short_solver.structure()?, short)?;
+                    let x = extended_primal(solver.game(), short_solver.game(), &short.x)?;
+                    // Both cars play: the primal part of `z` is `x`, in order.
+                    z[..x.len()].copy_from_slice(&x);
+                    let full = self.settings.solver.solver.clone();
+                    let capped = &mut solver.settings_mut().solver;
+                    capped.max_iterations = self.settings.rung_iterations;
+                    capped.restarts.clear();
+                    let found = solver.solve(&weights, Start::Full(&z));
+                    solver.settings_mut().solver = full;
+                    found?
+                }
+                _ => {
+                    let rollout = zero_input_rollout(solver.game())?;
+                    solver.solve(&weights, Start::Primal(&rollout))?
+                }
+            };
+            rungs.push(Rung {
+                horizon: solver.game().horizon,
+                iterations: solution.report.iterations,
+                solved: solution.is_solved(),
+            });
+            if !solution.is_solved() {
+                last_failed = Some(solution);
+                break;
+            }
+            below = Some(solution);
+        }
+        let climbed = rungs.len() == self.rungs.len() && rungs.iter().all(|r| r.solved);
+        if climbed && let Some(solution) = below {
+            return Ok(LadderSolution {
+                solution,
+                rungs,
+                fell_back: false,
+            });
+        }
+        if self.rungs.len() == 1 {
+            // The one rung was the plain cold solve already.
+            let solution = last_failed.expect("the one rung's solve");
+            return Ok(LadderSolution {
+                solution,
+                rungs,
+                fell_back: false,
+            });
+        }
+        let solver = self.rungs.last_mut().expect("at least one rung");
+        let weights = SharedWeights::per_player(solver.structure()?, alphas)?;
+        let rollout = zero_input_rollout(solver.game())?;
+        let solution = solver.solve(&weights, Start::Primal(&rollout))?;
+        Ok(LadderSolution {
+            solution,
+            rungs,
+            fell_back: true,
+        })
+    }
+}
