@@ -12,8 +12,12 @@
 //! N = 40, and the whole ladder 10, 20, 40, 80 costs less than half of the
 //! plain cold solve (docs/performance.md, sixteenth round). Where a rung
 //! does not solve within [`LadderSettings::rung_iterations`], the ladder
-//! falls back to the plain cold solve at the horizon wanted, so it never
-//! gives up on a game that the plain solve solves.
+//! falls back to the plain cold solve at the horizon wanted (on the hard
+//! instances of the curved tracks, whose long damped solves depend on
+//! rounding, it can then end elsewhere than a fresh solver's plain solve).
+//!
+//! On curved tracks the game has several equilibria and the ladder often
+//! finds another one than the plain solve would: certify what it finds.
 
 use gne_core::game::{
     GameError, GameSolution, GameSolver, GameSolverSettings, SharedWeights, Start,
