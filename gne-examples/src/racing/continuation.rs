@@ -115,6 +115,128 @@ pub struct HorizonLadder {
     settings: LadderSettings,
 }
 
+/// The horizons of a ladder up to `horizon`: `base, 2 base, 4 base, ...`
+/// below it, then `horizon` itself (only `horizon` if it is below twice
+/// `base`).
+fn ladder_horizons(horizon: usize, base: usize) -> Vec<usize> {
+    let mut horizons = vec![horizon];
+    while horizons[0] / 2 >= base {
+        horizons.insert(0, horizons[0] / 2);
+    }
+    horizons
+}
+
+/// Solvers of `game` at the horizons of a ladder below `game`'s own (none
+/// if it is below twice `base`), each with `settings` and compiled.
+///
+/// # Errors
+/// [`GameError::Structure`] for a zero base horizon; errors of compiling
+/// a rung's game.
+fn rungs_below(
+    game: &RacingGame,
+    base: usize,
+    settings: &GameSolverSettings,
+) -> Result<Vec<GameSolver<RacingGame>>, GameError> {
+    if base == 0 {
+        return Err(GameError::Structure(
+            "a horizon ladder needs a base horizon of at least one stage".into(),
+        ));
+    }
+    let mut horizons = ladder_horizons(game.horizon, base);
+    horizons.pop();
+    horizons
+        .into_iter()
+        .map(|h| {
+            let mut g = game.clone();
+            g.horizon = h;
+            let mut solver = GameSolver::with_settings(g, settings.clone());
+            solver.structure()?;
+            Ok(solver)
+        })
+        .collect()
+}
+
+/// The full start of `long` from `short`, a solution of `short_solver`'s
+/// game (the same race at a shorter horizon): multipliers by
+/// [`GameSolver::extended_start`], the primal part the short plan's inputs
+/// rolled out ([`extended_primal`]).
+///
+/// # Errors
+/// As [`GameSolver::extended_start`] and [`extended_primal`].
+pub fn extended_full_start(
+    long: &mut GameSolver<RacingGame>,
+    short_solver: &mut GameSolver<RacingGame>,
+    short: &GameSolution,
+) -> Result<Vec<f64>, GameError> {
+    let mut z = long.extended_start(short_solver.structure()?, short)?;
+    let x = extended_primal(long.game(), short_solver.game(), &short.x)?;
+    // Both cars play: the primal part of `z` is `x`, in order.
+    z[..x.len()].copy_from_slice(&x);
+    Ok(z)
+}
+
+/// Solves `solver` from `start` with at most `iterations` iterations and
+/// no restarts, then puts its solver settings back.
+fn capped_solve(
+    solver: &mut GameSolver<RacingGame>,
+    weights: &SharedWeights,
+    start: &[f64],
+    iterations: usize,
+) -> Result<GameSolution, GameError> {
+    let full = solver.settings().solver.clone();
+    let capped = &mut solver.settings_mut().solver;
+    capped.max_iterations = iterations;
+    capped.restarts.clear();
+    let found = solver.solve(weights, Start::Full(start));
+    solver.settings_mut().solver = full;
+    found
+}
+
+/// Climbs `rungs` (solvers of the same race at increasing horizons): the
+/// first from the zero-input rollout with its own settings, each next one
+/// from the solution below with at most `rung_iterations` iterations and
+/// no restarts, up to the first that fails. Returns the rungs solved (in
+/// order) and the last solve's solution (`None` only without rungs): the
+/// top rung's if every rung solved.
+///
+/// # Errors
+/// Errors of a rung's solve or start, or of its weights `alphas`
+/// ([`SharedWeights::per_player`]).
+fn climb(
+    rungs: &mut [GameSolver<RacingGame>],
+    alphas: &[f64],
+    rung_iterations: usize,
+) -> Result<(Vec<Rung>, Option<GameSolution>), GameError> {
+    let mut solved = Vec::with_capacity(rungs.len());
+    let mut below: Option<GameSolution> = None;
+    for i in 0..rungs.len() {
+        let (done, rest) = rungs.split_at_mut(i);
+        let solver = &mut rest[0];
+        let weights = SharedWeights::per_player(solver.structure()?, alphas)?;
+        let solution = match (&below, done.last_mut()) {
+            (Some(short), Some(short_solver)) => {
+                let z = extended_full_start(solver, short_solver, short)?;
+                capped_solve(solver, &weights, &z, rung_iterations)?
+            }
+            _ => {
+                let rollout = zero_input_rollout(solver.game())?;
+                solver.solve(&weights, Start::Primal(&rollout))?
+            }
+        };
+        solved.push(Rung {
+            horizon: solver.game().horizon,
+            iterations: solution.report.iterations,
+            solved: solution.is_solved(),
+        });
+        let failed = !solution.is_solved();
+        below = Some(solution);
+        if failed {
+            break;
+        }
+    }
+    Ok((solved, below))
+}
+
 impl HorizonLadder {
     /// The ladder up to `game`'s horizon: `game` with horizons `h, 2h, 4h,
     /// ...` below it (`h` the base horizon), then `game` itself.
@@ -123,25 +245,10 @@ impl HorizonLadder {
     /// [`GameError::Structure`] for a zero base horizon; errors of
     /// compiling a rung's game.
     pub fn new(game: RacingGame, settings: LadderSettings) -> Result<Self, GameError> {
-        if settings.base_horizon == 0 {
-            return Err(GameError::Structure(
-                "a horizon ladder needs a base horizon of at least one stage".into(),
-            ));
-        }
-        let mut horizons = vec![game.horizon];
-        while horizons[0] / 2 >= settings.base_horizon {
-            horizons.insert(0, horizons[0] / 2);
-        }
-        let rungs = horizons
-            .into_iter()
-            .map(|h| {
-                let mut g = game.clone();
-                g.horizon = h;
-                let mut solver = GameSolver::with_settings(g, settings.solver.clone());
-                solver.structure()?;
-                Ok(solver)
-            })
-            .collect::<Result<Vec<_>, GameError>>()?;
+        let mut rungs = rungs_below(&game, settings.base_horizon, &settings.solver)?;
+        let mut target = GameSolver::with_settings(game, settings.solver.clone());
+        target.structure()?;
+        rungs.push(target);
         Ok(Self { rungs, settings })
     }
 
@@ -180,56 +287,12 @@ impl HorizonLadder {
     /// Errors of a rung's solve or start (non-finite values, a weight
     /// that is not positive).
     pub fn solve(&mut self, alphas: &[f64]) -> Result<LadderSolution, GameError> {
-        let mut rungs = Vec::with_capacity(self.rungs.len());
-        let mut below: Option<GameSolution> = None;
-        let mut last_failed = None;
-        for i in 0..self.rungs.len() {
-            let (done, rest) = self.rungs.split_at_mut(i);
-            let solver = &mut rest[0];
-            let weights = SharedWeights::per_player(solver.structure()?, alphas)?;
-            let solution = match (&below, done.last_mut()) {
-                (Some(short), Some(short_solver)) => {
-                    let mut z = solver.extended_start(short_solver.structure()?, short)?;
-                    let x = extended_primal(solver.game(), short_solver.game(), &short.x)?;
-                    // Both cars play: the primal part of `z` is `x`, in order.
-                    z[..x.len()].copy_from_slice(&x);
-                    let full = self.settings.solver.solver.clone();
-                    let capped = &mut solver.settings_mut().solver;
-                    capped.max_iterations = self.settings.rung_iterations;
-                    capped.restarts.clear();
-                    let found = solver.solve(&weights, Start::Full(&z));
-                    solver.settings_mut().solver = full;
-                    found?
-                }
-                _ => {
-                    let rollout = zero_input_rollout(solver.game())?;
-                    solver.solve(&weights, Start::Primal(&rollout))?
-                }
-            };
-            rungs.push(Rung {
-                horizon: solver.game().horizon,
-                iterations: solution.report.iterations,
-                solved: solution.is_solved(),
-            });
-            if !solution.is_solved() {
-                last_failed = Some(solution);
-                break;
-            }
-            below = Some(solution);
-        }
-        let climbed = rungs.len() == self.rungs.len() && rungs.iter().all(|r| r.solved);
-        if climbed && let Some(solution) = below {
+        let (rungs, last) = climb(&mut self.rungs, alphas, self.settings.rung_iterations)?;
+        let last = last.expect("a ladder has at least one rung");
+        // Every rung solved, or the one rung was the plain cold solve.
+        if rungs.len() == self.rungs.len() && (last.is_solved() || rungs.len() == 1) {
             return Ok(LadderSolution {
-                solution,
-                rungs,
-                fell_back: false,
-            });
-        }
-        if self.rungs.len() == 1 {
-            // The one rung was the plain cold solve already.
-            let solution = last_failed.expect("the one rung's solve");
-            return Ok(LadderSolution {
-                solution,
+                solution: last,
                 rungs,
                 fell_back: false,
             });
