@@ -182,6 +182,30 @@ fn a_bad_update_keeps_the_old_bounds_and_is_retried() {
     assert_eq!(upper[x.index(1, 2).unwrap()], 0.25);
 }
 
+/// The KKT row of each multiplier: `(element, output) -> row`.
+fn multiplier_rows<K>(
+    s: &gne_core::game::GameStructure<K>,
+    layout: &gne_core::game::KktLayout,
+) -> std::collections::HashMap<(usize, usize), usize> {
+    (layout.mu_range().start..layout.dim())
+        .map(|r| {
+            let (e, c) = match layout.row(s, r) {
+                KktRow::Equality {
+                    element, output, ..
+                }
+                | KktRow::Inequality {
+                    element, output, ..
+                }
+                | KktRow::Shared {
+                    element, output, ..
+                } => (element, output),
+                KktRow::Stationarity { .. } => unreachable!("after the primal rows"),
+            };
+            ((e, c), r)
+        })
+        .collect()
+}
+
 /// The element with `key`, if the structure has it.
 fn element_of<K: PartialEq>(s: &gne_core::game::GameStructure<K>, key: &K) -> Option<usize> {
     s.elements.iter().position(|e| &e.key == key)
@@ -215,22 +239,7 @@ fn a_shifted_start_moves_every_stage_and_multiplier_one_stage_on() {
     }
     // Multipliers: the dynamics of stage k take those of stage k + 1, the
     // collision constraint at k those at k + 1, found by key here.
-    let mut row_of = std::collections::HashMap::new();
-    for r in layout.mu_range().start..layout.dim() {
-        let (e, c) = match layout.row(&s, r) {
-            KktRow::Equality {
-                element, output, ..
-            }
-            | KktRow::Inequality {
-                element, output, ..
-            }
-            | KktRow::Shared {
-                element, output, ..
-            } => (element, output),
-            KktRow::Stationarity { .. } => unreachable!("after the primal rows"),
-        };
-        row_of.insert((e, c), r);
-    }
+    let row_of = multiplier_rows(&s, layout);
     let mut checked = 0;
     for (e, el) in s.elements.iter().enumerate() {
         let next = match el.key {
@@ -353,23 +362,10 @@ fn an_extended_start_keeps_every_stage_and_repeats_the_last() {
         }
     }
     let rows = |s: &gne_core::game::GameStructure<RacingKey>, l: &gne_core::game::KktLayout| {
-        let mut row_of = std::collections::HashMap::new();
-        for r in l.mu_range().start..l.dim() {
-            let (e, c) = match l.row(s, r) {
-                KktRow::Equality {
-                    element, output, ..
-                }
-                | KktRow::Inequality {
-                    element, output, ..
-                }
-                | KktRow::Shared {
-                    element, output, ..
-                } => (element, output),
-                KktRow::Stationarity { .. } => unreachable!("after the primal rows"),
-            };
-            row_of.insert((s.elements[e].key, c), r);
-        }
-        row_of
+        let by_key = multiplier_rows(s, l).into_iter();
+        by_key
+            .map(|((e, c), r)| ((s.elements[e].key, c), r))
+            .collect::<std::collections::HashMap<_, _>>()
     };
     let (short_rows, long_rows) = (rows(&ss, layout), rows(&ls, &long_layout));
     let mut checked = 0;

@@ -17,8 +17,8 @@ use std::collections::HashMap;
 use super::layout::NONE;
 use super::{ElementKind, GameError, GameStructure, KktLayout};
 
-/// The stage of `short` (a range of stages) that stage `k` of a longer
-/// horizon takes: `k` itself, or the last where `short` ends before.
+/// The stage of `short` (a nonempty range of stages) that stage `k` of a
+/// longer horizon takes: `k` itself, or the last where `short` ends before.
 fn stage_in(k: usize, short: &std::ops::Range<usize>) -> usize {
     k.clamp(short.start, short.end - 1)
 }
@@ -111,6 +111,9 @@ pub(crate) fn extend<K>(
     let mut z = vec![0.0; long_layout.dim()];
     for (b, block) in long.blocks.iter().enumerate() {
         let from = &short.blocks[b];
+        if from.stages.is_empty() {
+            continue;
+        }
         for k in block.stages.clone() {
             let ks = stage_in(k, &from.stages);
             for j in 0..block.dim {

@@ -35,9 +35,10 @@ use super::plan::{extended_primal, zero_input_rollout};
 /// ```
 #[derive(Debug, Clone)]
 pub struct LadderSettings {
-    /// The shortest horizon, solved cold from the zero-input rollout; each
-    /// rung above doubles it, the last is the horizon wanted. A horizon
-    /// below twice this one is solved cold, without a ladder. Default 10.
+    /// The least horizon of the first rung, solved cold from the
+    /// zero-input rollout: the rungs are the horizon wanted halved while
+    /// the half is at least this (10, 20, 40, 80 for 80). A horizon below
+    /// twice this one is solved cold, without a ladder. Default 10.
     pub base_horizon: usize,
     /// Iteration limit of every rung above the first (restarts off): a rung
     /// that needs more starts the fallback instead. Default 40 (the rungs
@@ -74,7 +75,8 @@ pub struct Rung {
 pub struct LadderSolution {
     /// The solve at the horizon wanted: the last rung's, or the fallback's.
     pub solution: GameSolution,
-    /// The rungs solved, in order (the fallback not included).
+    /// The rungs climbed, in order, up to the first that failed if one
+    /// did (the fallback not included).
     pub rungs: Vec<Rung>,
     /// Whether the solution is the plain cold solve's, after a rung failed.
     pub fell_back: bool,
@@ -115,9 +117,10 @@ pub struct HorizonLadder {
     settings: LadderSettings,
 }
 
-/// The horizons of a ladder up to `horizon`: `base, 2 base, 4 base, ...`
-/// below it, then `horizon` itself (only `horizon` if it is below twice
-/// `base`).
+/// The horizons of a ladder up to `horizon`: `horizon` halved (rounding
+/// down) while the half is at least `base`, in increasing order: 10, 20,
+/// 40, 80 for 80 with base 10; 15, 30 for 30; only `horizon` if it is below
+/// twice `base`.
 fn ladder_horizons(horizon: usize, base: usize) -> Vec<usize> {
     let mut horizons = vec![horizon];
     while horizons[0] / 2 >= base {
@@ -238,8 +241,9 @@ fn climb(
 }
 
 impl HorizonLadder {
-    /// The ladder up to `game`'s horizon: `game` with horizons `h, 2h, 4h,
-    /// ...` below it (`h` the base horizon), then `game` itself.
+    /// The ladder up to `game`'s horizon: `game` at its horizon halved
+    /// (rounding down) as long as the half is at least the base horizon
+    /// (10, 20, 40 below 80; 15 below 30), then `game` itself.
     ///
     /// # Errors
     /// [`GameError::Structure`] for a zero base horizon; errors of
