@@ -266,7 +266,9 @@ impl HorizonLadder {
         self.rungs.last().expect("at least one rung").game()
     }
 
-    /// Changes every rung's game the same way (new initial states, say).
+    /// Changes every rung's game the same way (new initial states, say);
+    /// each rung keeps its horizon (a ladder to another horizon is a new
+    /// [`HorizonLadder`]).
     ///
     /// # Errors
     /// As [`GameSolver::update_params`] on any rung; the rungs before it
