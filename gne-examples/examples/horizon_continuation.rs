@@ -1,11 +1,11 @@
 //! Cold solves at long horizons, plain and by the horizon ladder, over
 //! instances on three tracks: status, iterations and median time of each.
 //!
-//! `cargo run --release -p gne-examples --example horizon_continuation -- 80`
+//! `cargo run --release -p gne-examples --example horizon_continuation -- 80 [cap] [zero]`
 use gne_core::game::{GameSolver, SharedWeights, Start};
 use gne_examples::bicycle::initial_state;
 use gne_examples::racing::plan::zero_input_rollout;
-use gne_examples::racing::{HorizonLadder, LadderSettings, RacingGame};
+use gne_examples::racing::{FirstRungStart, HorizonLadder, LadderSettings, RacingGame};
 use gne_examples::track::Track;
 use std::time::Instant;
 
@@ -21,8 +21,15 @@ fn main() {
     let cap: usize = std::env::args()
         .nth(2)
         .map_or(40, |s| s.parse().expect("an iteration cap"));
+    // A third argument `zero` starts the first rung from the zero-input
+    // rollout instead of the lane-keeping one.
+    let first_start = match std::env::args().nth(3).as_deref() {
+        Some("zero") => FirstRungStart::ZeroInput,
+        _ => FirstRungStart::LaneKeeping,
+    };
     let settings = LadderSettings {
         rung_iterations: cap,
+        first_start,
         ..LadderSettings::default()
     };
     let reps = 5;

@@ -7,7 +7,7 @@ use gne_core::game::{CertificateSettings, GameSolution, GameSolver, SharedWeight
 use gne_examples::bicycle::initial_state;
 use gne_examples::racing::plan::zero_input_rollout;
 use gne_examples::racing::sweep::qualitative_initial_states;
-use gne_examples::racing::{HorizonLadder, LadderSettings, RacingGame};
+use gne_examples::racing::{FirstRungStart, HorizonLadder, LadderSettings, RacingGame};
 use gne_examples::track::Track;
 
 const V_MAX: [f64; 2] = [2.85, 3.0];
@@ -110,7 +110,11 @@ fn a_short_horizon_is_one_plain_cold_solve() {
     let track = Track::straight();
     let game = RacingGame::new(track.clone(), qualitative_initial_states(&track), V_MAX, 15);
     let plain = plain_cold(&game, &[1.0, 5.0]);
-    let mut ladder = HorizonLadder::new(game, LadderSettings::default()).unwrap();
+    let settings = LadderSettings {
+        first_start: FirstRungStart::ZeroInput,
+        ..LadderSettings::default()
+    };
+    let mut ladder = HorizonLadder::new(game, settings).unwrap();
     assert_eq!(ladder.horizons(), vec![15]);
     let found = ladder.solve(&[1.0, 5.0]).unwrap();
     assert!(!found.fell_back);
@@ -146,4 +150,37 @@ fn a_zero_base_horizon_is_refused() {
         ..LadderSettings::default()
     };
     assert!(HorizonLadder::new(game, settings).is_err());
+}
+
+/// On the curve at N = 80 the ladder climbs from the lane-keeping start,
+/// to a certified equilibrium, and not from the zero-input rollout (whose
+/// fallback, the plain cold solve, fails too).
+#[test]
+fn on_the_curve_at_n80_the_ladder_climbs_from_the_lane_keeping_start() {
+    let track = Track::curve();
+    let init = [
+        initial_state(&track, 1.0, 0.0, 1.5),
+        initial_state(&track, 0.4, 0.05, 2.5),
+    ];
+    let game = RacingGame::new(track, init, V_MAX, 80);
+    let zero = LadderSettings {
+        first_start: FirstRungStart::ZeroInput,
+        ..LadderSettings::default()
+    };
+    let from_zero = HorizonLadder::new(game.clone(), zero)
+        .unwrap()
+        .solve(&[1.0, 1.0])
+        .unwrap();
+    assert!(!from_zero.solution.is_solved(), "{:?}", from_zero.rungs);
+    let mut ladder = HorizonLadder::new(game.clone(), LadderSettings::default()).unwrap();
+    let found = ladder.solve(&[1.0, 1.0]).unwrap();
+    assert!(
+        found.solution.is_solved() && !found.fell_back,
+        "{:?}",
+        found.rungs
+    );
+    let cert = GameSolver::new(game)
+        .certify(&found.solution, &CertificateSettings::default(), &[])
+        .unwrap();
+    assert!(cert.certified, "{cert:?}");
 }

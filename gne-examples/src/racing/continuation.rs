@@ -10,7 +10,9 @@
 //! stages' active constraints and multipliers: on the benchmark instance
 //! the solve at N = 80 then takes one iteration from the solution at
 //! N = 40, and the whole ladder 10, 20, 40, 80 costs less than half of the
-//! plain cold solve (docs/performance.md, sixteenth round). Where a rung
+//! plain cold solve (docs/performance.md, sixteenth round). The first rung
+//! starts from a lane-keeping rollout ([`FirstRungStart`]), which follows
+//! a curved track where the zero-input rollout runs off it. Where a rung
 //! does not solve within [`LadderSettings::rung_iterations`], the ladder
 //! falls back to the plain cold solve at the horizon wanted (on the hard
 //! instances of the curved tracks, whose long damped solves depend on
@@ -24,7 +26,7 @@ use gne_core::game::{
 };
 
 use super::game::RacingGame;
-use super::plan::{extended_primal, zero_input_rollout};
+use super::plan::{extended_primal, lane_rollout, zero_input_rollout};
 
 /// How a [`HorizonLadder`] climbs.
 ///
@@ -35,16 +37,19 @@ use super::plan::{extended_primal, zero_input_rollout};
 /// ```
 #[derive(Debug, Clone)]
 pub struct LadderSettings {
-    /// The least horizon of the first rung, solved cold from the
-    /// zero-input rollout: the rungs are the horizon wanted halved while
-    /// the half is at least this (10, 20, 40, 80 for 80). A horizon below
-    /// twice this one is solved cold, without a ladder. Default 10.
+    /// The least horizon of the first rung, solved cold from
+    /// [`first_start`](Self::first_start): the rungs are the horizon wanted
+    /// halved while the half is at least this (10, 20, 40, 80 for 80). A
+    /// horizon below twice this one is solved cold from that start, without
+    /// a ladder. Default 10.
     pub base_horizon: usize,
     /// Iteration limit of every rung above the first (restarts off): a rung
     /// that needs more starts the fallback instead. Default 40 (the rungs
     /// that solve take at most 30 on the straight and curve tracks up to
     /// N = 80).
     pub rung_iterations: usize,
+    /// The start of the first rung. Default [`FirstRungStart::LaneKeeping`].
+    pub first_start: FirstRungStart,
     /// The solver settings of every rung (and of the fallback, in full).
     pub solver: GameSolverSettings,
 }
@@ -54,7 +59,40 @@ impl Default for LadderSettings {
         Self {
             base_horizon: 10,
             rung_iterations: 40,
+            first_start: FirstRungStart::default(),
             solver: GameSolverSettings::default(),
+        }
+    }
+}
+
+/// Where a [`HorizonLadder`]'s first rung starts.
+///
+/// ```
+/// use gne_examples::racing::continuation::FirstRungStart;
+/// assert_eq!(FirstRungStart::default(), FirstRungStart::LaneKeeping);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FirstRungStart {
+    /// Each car keeps its current lateral offset at its current speed
+    /// ([`lane_rollout`] with the cars' own offsets as targets): a start
+    /// that follows the track. On the straight track it is the zero-input
+    /// rollout. On the curve it is what lets the ladder climb: over 12
+    /// instances at N = 40 and 80 it solved 12 and 8, where the ladder from
+    /// the zero-input rollout solved 9 and 2 and the plain cold solve 4 and
+    /// 0 (docs/performance.md, sixteenth round). On curved tracks it often
+    /// reaches another equilibrium than the zero-input rollout.
+    #[default]
+    LaneKeeping,
+    /// The zero-input rollout, the start of the plain cold solve.
+    ZeroInput,
+}
+
+impl FirstRungStart {
+    /// The primal start of `game` this names.
+    fn primal(self, game: &RacingGame) -> Result<Vec<f64>, GameError> {
+        match self {
+            FirstRungStart::LaneKeeping => lane_rollout(game, [game.init[0][3], game.init[1][3]]),
+            FirstRungStart::ZeroInput => zero_input_rollout(game),
         }
     }
 }
@@ -196,7 +234,7 @@ fn capped_solve(
 }
 
 /// Climbs `rungs` (solvers of the same race at increasing horizons): the
-/// first from the zero-input rollout with its own settings, each next one
+/// first from `first_start` with its own settings, each next one
 /// from the solution below with at most `rung_iterations` iterations and
 /// no restarts, up to the first that fails. Returns the rungs solved (in
 /// order) and the last solve's solution (`None` only without rungs): the
@@ -208,6 +246,7 @@ fn capped_solve(
 fn climb(
     rungs: &mut [GameSolver<RacingGame>],
     alphas: &[f64],
+    first_start: FirstRungStart,
     rung_iterations: usize,
 ) -> Result<(Vec<Rung>, Option<GameSolution>), GameError> {
     let mut solved = Vec::with_capacity(rungs.len());
@@ -222,8 +261,8 @@ fn climb(
                 capped_solve(solver, &weights, &z, rung_iterations)?
             }
             _ => {
-                let rollout = zero_input_rollout(solver.game())?;
-                solver.solve(&weights, Start::Primal(&rollout))?
+                let start = first_start.primal(solver.game())?;
+                solver.solve(&weights, Start::Primal(&start))?
             }
         };
         solved.push(Rung {
@@ -286,14 +325,19 @@ impl HorizonLadder {
 
     /// Solves the game at the horizon wanted with the weights `alphas`
     /// (one per car, [`SharedWeights::per_player`]): each rung from the one
-    /// below, the first from the zero-input rollout; after a rung that
-    /// fails, the plain cold solve.
+    /// below, the first from [`LadderSettings::first_start`]; after a rung
+    /// that fails, the plain cold solve (from the zero-input rollout).
     ///
     /// # Errors
     /// Errors of a rung's solve or start (non-finite values, a weight
     /// that is not positive).
     pub fn solve(&mut self, alphas: &[f64]) -> Result<LadderSolution, GameError> {
-        let (rungs, last) = climb(&mut self.rungs, alphas, self.settings.rung_iterations)?;
+        let (rungs, last) = climb(
+            &mut self.rungs,
+            alphas,
+            self.settings.first_start,
+            self.settings.rung_iterations,
+        )?;
         let last = last.expect("a ladder has at least one rung");
         // Every rung solved, or the one rung was the plain cold solve.
         if rungs.len() == self.rungs.len() && (last.is_solved() || rungs.len() == 1) {

@@ -14,7 +14,7 @@ pub mod sweep;
 
 pub use adaptive::{AdaptiveController, AdaptiveSettings};
 pub use closed_loop::GameControllers;
-pub use continuation::{HorizonLadder, LadderSettings};
+pub use continuation::{FirstRungStart, HorizonLadder, LadderSettings};
 pub use controller::{ControllerTemplate, GameController, TwinController, twin_controllers};
 pub use game::{RELAXED_PENALTY, RacingGame};
 pub use paired::{PairedController, paired_controllers};
