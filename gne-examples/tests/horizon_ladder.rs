@@ -184,3 +184,32 @@ fn on_the_curve_at_n80_the_ladder_climbs_from_the_lane_keeping_start() {
         .unwrap();
     assert!(cert.certified, "{cert:?}");
 }
+
+/// A short horizon's one rung is the plain cold solve only from the
+/// zero-input rollout; from the lane-keeping start a failed rung still
+/// falls back to it.
+#[test]
+fn a_failed_single_rung_falls_back_unless_it_was_the_plain_solve() {
+    let track = Track::straight();
+    let game = RacingGame::new(track.clone(), qualitative_initial_states(&track), V_MAX, 15);
+    for (first_start, falls_back) in [
+        (FirstRungStart::LaneKeeping, true),
+        (FirstRungStart::ZeroInput, false),
+    ] {
+        let mut settings = LadderSettings {
+            first_start,
+            ..LadderSettings::default()
+        };
+        // One iteration solves nothing.
+        settings.solver.solver.max_iterations = 1;
+        settings.solver.solver.restarts.clear();
+        let found = HorizonLadder::new(game.clone(), settings)
+            .unwrap()
+            .solve(&[1.0, 1.0])
+            .unwrap();
+        assert!(!found.solution.is_solved());
+        assert_eq!(found.rungs.len(), 1);
+        assert!(!found.rungs[0].solved);
+        assert_eq!(found.fell_back, falls_back, "{first_start:?}");
+    }
+}

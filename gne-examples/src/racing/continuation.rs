@@ -45,7 +45,7 @@ pub struct LadderSettings {
     pub base_horizon: usize,
     /// Iteration limit of every rung above the first (restarts off): a rung
     /// that needs more starts the fallback instead. Default 40 (the rungs
-    /// that solve take at most 30 on the straight and curve tracks up to
+    /// that solve take at most 33 on the straight and curve tracks up to
     /// N = 80).
     pub rung_iterations: usize,
     /// The start of the first rung. Default [`FirstRungStart::LaneKeeping`].
@@ -340,7 +340,8 @@ impl HorizonLadder {
         )?;
         let last = last.expect("a ladder has at least one rung");
         // Every rung solved, or the one rung was the plain cold solve.
-        if rungs.len() == self.rungs.len() && (last.is_solved() || rungs.len() == 1) {
+        let plain = rungs.len() == 1 && self.settings.first_start == FirstRungStart::ZeroInput;
+        if rungs.len() == self.rungs.len() && (last.is_solved() || plain) {
             return Ok(LadderSolution {
                 solution: last,
                 rungs,
