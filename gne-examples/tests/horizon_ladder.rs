@@ -26,6 +26,22 @@ fn max_diff(a: &[f64], b: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// The default ladder solves `game` (normalized weights) without falling
+/// back, and best responses certify its solution.
+fn assert_climbs_to_a_certified_equilibrium(game: RacingGame) {
+    let mut ladder = HorizonLadder::new(game.clone(), LadderSettings::default()).unwrap();
+    let found = ladder.solve(&[1.0, 1.0]).unwrap();
+    assert!(
+        found.solution.is_solved() && !found.fell_back,
+        "{:?}",
+        found.rungs
+    );
+    let cert = GameSolver::new(game)
+        .certify(&found.solution, &CertificateSettings::default(), &[])
+        .unwrap();
+    assert!(cert.certified, "{cert:?}");
+}
+
 #[test]
 fn the_ladder_finds_the_plain_cold_equilibrium_of_the_benchmark_instance() {
     let track = Track::straight();
@@ -92,17 +108,7 @@ fn on_the_curve_the_ladder_finds_a_certified_equilibrium_where_the_cold_solve_fa
     ];
     let game = RacingGame::new(track, init, V_MAX, 40);
     assert!(!plain_cold(&game, &[1.0, 1.0]).is_solved());
-    let mut ladder = HorizonLadder::new(game.clone(), LadderSettings::default()).unwrap();
-    let found = ladder.solve(&[1.0, 1.0]).unwrap();
-    assert!(
-        found.solution.is_solved() && !found.fell_back,
-        "{:?}",
-        found.rungs
-    );
-    let cert = GameSolver::new(game)
-        .certify(&found.solution, &CertificateSettings::default(), &[])
-        .unwrap();
-    assert!(cert.certified, "{cert:?}");
+    assert_climbs_to_a_certified_equilibrium(game);
 }
 
 #[test]
@@ -172,17 +178,7 @@ fn on_the_curve_at_n80_the_ladder_climbs_from_the_lane_keeping_start() {
         .solve(&[1.0, 1.0])
         .unwrap();
     assert!(!from_zero.solution.is_solved(), "{:?}", from_zero.rungs);
-    let mut ladder = HorizonLadder::new(game.clone(), LadderSettings::default()).unwrap();
-    let found = ladder.solve(&[1.0, 1.0]).unwrap();
-    assert!(
-        found.solution.is_solved() && !found.fell_back,
-        "{:?}",
-        found.rungs
-    );
-    let cert = GameSolver::new(game)
-        .certify(&found.solution, &CertificateSettings::default(), &[])
-        .unwrap();
-    assert!(cert.certified, "{cert:?}");
+    assert_climbs_to_a_certified_equilibrium(game);
 }
 
 /// A short horizon's one rung is the plain cold solve only from the
