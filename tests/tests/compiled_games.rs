@@ -388,4 +388,11 @@ fn an_extended_start_keeps_every_stage_and_repeats_the_last() {
     );
     // A structure that is not the solution's is refused.
     assert!(long.extended_start(&ls, &first).is_err());
+    // The map built once gives the same start, and refuses a solution of
+    // another game (here the longer game's own).
+    let extension = long.horizon_extension(&ss).unwrap();
+    assert_eq!(extension.apply(&first).unwrap(), z);
+    let w_long = SharedWeights::per_player(&ls, &[1.0, 0.5]).unwrap();
+    let own = long.solve(&w_long, Start::Cold).unwrap();
+    assert!(extension.apply(&own).is_err());
 }

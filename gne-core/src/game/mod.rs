@@ -106,6 +106,7 @@ pub use certificate::{
     PlayerCertificate, certify_point, certify_solution,
 };
 pub use error::GameError;
+pub use extend::HorizonExtension;
 pub use feasibility::{Violation, constraint_violation};
 pub use kkt::KktSystem;
 pub use layout::{KktLayout, KktRow};

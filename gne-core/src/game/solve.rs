@@ -452,24 +452,51 @@ impl<G: Game> GameSolver<G> {
     /// same one at the same stage, and the stages after the shorter
     /// horizon's last repeat its last, so that a cold solve at a long
     /// horizon can start from a solve at a short one (a continuation in the
-    /// horizon).
+    /// horizon). It builds the map each time; for many solutions of one
+    /// shorter game, build it once with
+    /// [`horizon_extension`](Self::horizon_extension).
     ///
     /// # Errors
-    /// As [`GameSolver::structure`]; non-finite values in `shorter`; a
-    /// solution of another game.
+    /// As [`GameSolver::horizon_extension`] and
+    /// [`HorizonExtension::apply`](super::HorizonExtension::apply).
     pub fn extended_start(
         &mut self,
         shorter_structure: &GameStructure<G::Key>,
         shorter: &GameSolution,
     ) -> Result<Vec<f64>, GameError> {
+        self.extension_over(shorter_structure, shorter.layout())?
+            .apply(shorter)
+    }
+
+    /// The map that carries solutions of the same game at a shorter
+    /// horizon (structure `shorter_structure`, every player active, as
+    /// [`GameSolver::solve`] finds them) over to this solver's game:
+    /// [`extended_start`](Self::extended_start) built once.
+    ///
+    /// # Errors
+    /// As [`GameSolver::structure`]; [`GameError::Structure`] for a
+    /// structure of another game.
+    pub fn horizon_extension(
+        &mut self,
+        shorter_structure: &GameStructure<G::Key>,
+    ) -> Result<super::HorizonExtension, GameError> {
+        let all: Vec<usize> = (0..shorter_structure.players.len()).collect();
+        let layout = super::KktLayout::new(shorter_structure, &all)?;
+        self.extension_over(shorter_structure, &layout)
+    }
+
+    /// [`horizon_extension`](Self::horizon_extension) for shorter solutions
+    /// over `shorter_layout`.
+    fn extension_over(
+        &mut self,
+        shorter_structure: &GameStructure<G::Key>,
+        shorter_layout: &super::KktLayout,
+    ) -> Result<super::HorizonExtension, GameError> {
         self.refresh()?;
         let cache = self.cache.as_ref().expect("refreshed");
-        let from = shorter.layout();
-        super::kkt::check_finite("extended start z", shorter.z(), from.dim())?;
-        super::extend::extend(
+        super::HorizonExtension::new(
             shorter_structure,
-            from,
-            shorter.z(),
+            shorter_layout,
             &cache.structure,
             cache.asm.layout(),
         )

@@ -22,7 +22,7 @@
 //! finds another one than the plain solve would: certify what it finds.
 
 use gne_core::game::{
-    GameError, GameSolution, GameSolver, GameSolverSettings, SharedWeights, Start,
+    GameError, GameSolution, GameSolver, GameSolverSettings, HorizonExtension, SharedWeights, Start,
 };
 
 use super::game::RacingGame;
@@ -152,6 +152,8 @@ impl LadderSolution {
 /// ```
 pub struct HorizonLadder {
     rungs: Vec<GameSolver<RacingGame>>,
+    /// `extensions[i]` carries rung `i`'s solutions to rung `i + 1`.
+    extensions: Vec<HorizonExtension>,
     settings: LadderSettings,
 }
 
@@ -197,20 +199,21 @@ fn rungs_below(
         .collect()
 }
 
-/// The full start of `long` from `short`, a solution of `short_solver`'s
-/// game (the same race at a shorter horizon): multipliers by
-/// [`GameSolver::extended_start`], the primal part the short plan's inputs
-/// rolled out ([`extended_primal`]).
+/// The full start of `long` from `short`, a solution of the same race at
+/// a shorter horizon (`short_game`): multipliers by `extension` (from
+/// [`GameSolver::horizon_extension`]), the primal part the short plan's
+/// inputs rolled out ([`extended_primal`]).
 ///
 /// # Errors
-/// As [`GameSolver::extended_start`] and [`extended_primal`].
+/// As [`HorizonExtension::apply`] and [`extended_primal`].
 pub fn extended_full_start(
-    long: &mut GameSolver<RacingGame>,
-    short_solver: &mut GameSolver<RacingGame>,
+    long: &RacingGame,
+    short_game: &RacingGame,
+    extension: &HorizonExtension,
     short: &GameSolution,
 ) -> Result<Vec<f64>, GameError> {
-    let mut z = long.extended_start(short_solver.structure()?, short)?;
-    let x = extended_primal(long.game(), short_solver.game(), &short.x)?;
+    let mut z = extension.apply(short)?;
+    let x = extended_primal(long, short_game, &short.x)?;
     // Both cars play: the primal part of `z` is `x`, in order.
     z[..x.len()].copy_from_slice(&x);
     Ok(z)
@@ -233,7 +236,8 @@ fn capped_solve(
     found
 }
 
-/// Climbs `rungs` (solvers of the same race at increasing horizons): the
+/// Climbs `rungs` (solvers of the same race at increasing horizons;
+/// `extensions[i]` carries rung `i`'s solutions to rung `i + 1`): the
 /// first from `first_start` with its own settings, each next one
 /// from the solution below with at most `rung_iterations` iterations and
 /// no restarts, up to the first that fails. Returns the rungs solved (in
@@ -245,6 +249,7 @@ fn capped_solve(
 /// ([`SharedWeights::per_player`]).
 fn climb(
     rungs: &mut [GameSolver<RacingGame>],
+    extensions: &[HorizonExtension],
     alphas: &[f64],
     first_start: FirstRungStart,
     rung_iterations: usize,
@@ -257,7 +262,12 @@ fn climb(
         let weights = SharedWeights::per_player(solver.structure()?, alphas)?;
         let solution = match (&below, done.last_mut()) {
             (Some(short), Some(short_solver)) => {
-                let z = extended_full_start(solver, short_solver, short)?;
+                let z = extended_full_start(
+                    solver.game(),
+                    short_solver.game(),
+                    &extensions[i - 1],
+                    short,
+                )?;
                 capped_solve(solver, &weights, &z, rung_iterations)?
             }
             _ => {
@@ -292,7 +302,18 @@ impl HorizonLadder {
         let mut target = GameSolver::with_settings(game, settings.solver.clone());
         target.structure()?;
         rungs.push(target);
-        Ok(Self { rungs, settings })
+        let extensions = (1..rungs.len())
+            .map(|i| {
+                let (below, above) = rungs.split_at_mut(i);
+                let short = below[i - 1].structure()?;
+                above[0].horizon_extension(short)
+            })
+            .collect::<Result<Vec<_>, GameError>>()?;
+        Ok(Self {
+            rungs,
+            extensions,
+            settings,
+        })
     }
 
     /// The rungs' horizons, the last the game's.
@@ -334,6 +355,7 @@ impl HorizonLadder {
     pub fn solve(&mut self, alphas: &[f64]) -> Result<LadderSolution, GameError> {
         let (rungs, last) = climb(
             &mut self.rungs,
+            &self.extensions,
             alphas,
             self.settings.first_start,
             self.settings.rung_iterations,
