@@ -3,7 +3,10 @@
 # (gcc -O2): the reference that issue 8's ">= 5x faster than PATH" is measured
 # against. Not part of the build or CI; needs python3 with venv, gcc and PyPI.
 #
-#   bench/path-reference/run.sh [reps]      (default 101)
+#   bench/path-reference/run.sh [reps] [rounds]   (defaults 101 and 5)
+#
+# It ends with `rounds` alternations of gne's cold solve and PATH's, timed
+# alike (gne-examples/examples/cold_solve_timing.rs), and their ratios.
 #
 # Everything it makes goes to $PATH_REFERENCE_DIR (default target/path-reference):
 # a venv with CasADi, the gamspy_base wheel (whose libpath52.so is PATH 5.2, run
@@ -14,6 +17,7 @@ HERE="$(cd "$(dirname "$0")" && pwd)"
 REPO="$(cd "$HERE/../.." && pwd)"
 WORK="${PATH_REFERENCE_DIR:-$REPO/target/path-reference}"
 REPS=${1:-101}
+ROUNDS=${2:-5}
 WHEEL_VERSION=54.6.1
 mkdir -p "$WORK/gen" "$WORK/lib" "$WORK/out"
 
@@ -51,12 +55,20 @@ printf '%s\n' "$QUIET" > "$WORK/opt_tol1e-6.txt"
 printf '%s\nconvergence_tolerance 1e-8\n' "$QUIET" > "$WORK/opt_tol1e-8.txt"
 printf '%s\nmajor_iteration_limit 2\n' "$QUIET" > "$WORK/opt_check_read.txt"
 
-echo "[1/4] gne: export the instance" >&2
+echo "[1/4] gne: export the instance, build its timing" >&2
 (cd "$REPO" && cargo run --quiet --release -p gne-examples --example mcp_instance -- 10) > "$WORK/racing_n10.json"
-echo "[2/4] CasADi: build F, check it against gne's F at both points, generate C" >&2
-"$PY" "$HERE/gen.py" "$WORK/racing_n10.json" "$WORK/gen" > "$WORK/gen/verify_stdout.json"
-echo "[3/4] gcc -O2 (about a minute) and link libpath52.so" >&2
-gcc -O2 -c "$WORK/gen/kkt.c" -o "$WORK/gen/kkt.o"
+(cd "$REPO" && cargo build --quiet --release -p gne-examples --example cold_solve_timing)
+GNE_TIMING="${CARGO_TARGET_DIR:-$REPO/target}/release/examples/cold_solve_timing"
+# The generated C is kept while the instance and gen.py are unchanged.
+STAMP="$(cat "$WORK/racing_n10.json" "$HERE/gen.py" | sha256sum | cut -d' ' -f1)"
+if [ ! -f "$WORK/gen/kkt.o" ] || [ "$(cat "$WORK/gen/stamp" 2>/dev/null)" != "$STAMP" ]; then
+  echo "[2/4] CasADi: build F, check it against gne's F at both points, generate C" >&2
+  "$PY" "$HERE/gen.py" "$WORK/racing_n10.json" "$WORK/gen" > "$WORK/gen/verify_stdout.json"
+  echo "      gcc -O2 of the generated C (about a minute)" >&2
+  gcc -O2 -c "$WORK/gen/kkt.c" -o "$WORK/gen/kkt.o"
+  echo "$STAMP" > "$WORK/gen/stamp"
+fi
+echo "[3/4] link libpath52.so" >&2
 gcc -O2 -Wall -I"$WORK/gen" -o "$WORK/driver" "$HERE/driver.c" "$WORK/gen/kkt.o" \
   -L"$WORK/lib" -lpath52 -Wl,-rpath-link,"$WORK/lib" -Wl,-rpath,"$WORK/lib" -lm
 
@@ -69,6 +81,15 @@ $PIN "$D" solve "$WORK/opt_tol1e-8.txt" cold "$REPS" > "$O/cold_tol1e-8.json"
 $PIN "$D" solve "$WORK/opt_tol1e-6.txt" star "$REPS" > "$O/warm_tol1e-6.json"
 $PIN "$D" solve "$WORK/opt_tol1e-8.txt" star "$REPS" > "$O/warm_tol1e-8.json"
 PATHBENCH_WARMUP_S=0 $PIN "$D" solve "$WORK/opt_check_read.txt" cold 3 > "$O/check_options_read.json"
+# The same run: gne and PATH alternate, both timed as the median of REPS
+# solves after a second of warm-up, on the same core.
+: > "$O/rounds.jsonl"
+for r in $(seq 1 "$ROUNDS"); do
+  gne=$($PIN "$GNE_TIMING" "$REPS")
+  path_cold=$($PIN "$D" solve "$WORK/opt_tol1e-8.txt" cold "$REPS")
+  path_star=$($PIN "$D" solve "$WORK/opt_tol1e-8.txt" star "$REPS")
+  echo "{\"gne\": $gne, \"path_cold\": $path_cold, \"path_from_solution\": $path_star}" >> "$O/rounds.jsonl"
+done
 
 "$PY" - "$WORK" "$REPS" <<'PYEOF'
 import json, platform, sys
@@ -88,6 +109,17 @@ res = {
   "warm_from_z_star_tol1e-6": ld("out/warm_tol1e-6.json"),
   "warm_from_z_star_tol1e-8": ld("out/warm_tol1e-8.json"),
   "options_file_is_read_major_iteration_limit_2": ld("out/check_options_read.json"),
+}
+rounds = [json.loads(l) for l in open(f"{work}/out/rounds.jsonl")]
+med = lambda v: sorted(v)[len(v) // 2]
+cold = [r["path_cold"]["path_solve_median_us"] / r["gne"]["cold_median_us"] for r in rounds]
+star = [r["path_from_solution"]["path_solve_median_us"] / r["gne"]["from_solution_median_us"] for r in rounds]
+res["same_run"] = {
+  "rounds": [{"gne_cold_us": r["gne"]["cold_median_us"], "path_cold_us": r["path_cold"]["path_solve_median_us"],
+              "gne_from_solution_us": r["gne"]["from_solution_median_us"],
+              "path_from_solution_us": r["path_from_solution"]["path_solve_median_us"]} for r in rounds],
+  "cold_ratio_path_over_gne": cold, "cold_ratio_median": med(cold),
+  "from_solution_ratio_path_over_gne": star, "from_solution_ratio_median": med(star),
 }
 json.dump(res, open(f"{work}/results.json", "w"), indent=1)
 print(json.dumps(res, indent=1))

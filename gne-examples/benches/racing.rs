@@ -146,6 +146,21 @@ fn dx_dalpha(c: &mut Criterion) {
     });
 }
 
+/// The floor of any warm start: the solve started at its own solution
+/// (one evaluation of `F` and the convergence test), the figure that PATH's
+/// solve from the solution is (`bench/path-reference`).
+fn from_solution(c: &mut Criterion) {
+    let (mut solver, weights, rollout) = instance(10);
+    let solution = solver
+        .solve(&weights, Start::Primal(&rollout))
+        .expect("solve");
+    assert!(solution.is_solved());
+    let z = solution.report.z.clone();
+    c.bench_function("racing/straight_n10_from_solution", |b| {
+        b.iter(|| solver.solve(&weights, Start::Full(&z)).expect("solve"))
+    });
+}
+
 fn warm_shifted(c: &mut Criterion) {
     let (mut solver, weights, rollout) = instance(10);
     let start = shifted_instance(&mut solver, &weights, &rollout);
@@ -222,6 +237,7 @@ criterion_group!(
     continued,
     dx_dalpha,
     warm_shifted,
+    from_solution,
     ltrack_closed_loop,
     alpha_estimate,
     kkt_jacobian
