@@ -162,6 +162,8 @@ pub(crate) struct NewtonMatrix {
     /// pivots that vanished after an active-set change.
     pivot_tolerance: f64,
     rhs_copy: Vec<f64>,
+    /// The right side of ones that checks factors before a transposed solve.
+    probe: Vec<f64>,
     /// `b - H x` of the last [`backward_error`](Self::backward_error).
     residual: Vec<f64>,
     scratch: Vec<f64>,
@@ -255,6 +257,7 @@ impl NewtonMatrix {
             supernodal: None,
             pivot_tolerance: 1e-6,
             rhs_copy: vec![0.0; n],
+            probe: vec![0.0; n],
             residual: vec![0.0; n],
             scratch: vec![0.0; n],
         })
@@ -401,8 +404,11 @@ impl NewtonMatrix {
             return Ok(false);
         }
         if transposed {
-            let mut probe = vec![1.0; self.n];
-            if !self.solve_and_check(&mut probe) {
+            let mut probe = std::mem::take(&mut self.probe);
+            probe.fill(1.0);
+            let checked = self.solve_and_check(&mut probe);
+            self.probe = probe;
+            if !checked {
                 self.pivot()?;
             }
             return Ok(false);
