@@ -2,7 +2,8 @@
 //! track, alpha = 1, the qualitative examples' initial states, v_max 2.85
 //! for car 1 and 3.0 for car 2), cold from the zero-input rollout and warm
 //! from the previous period's solution shifted by one stage, and cold over
-//! horizons 10 to 80, plain and by continuation in the horizon; and one sensitivity `dz*/dalpha` of the cold
+//! horizons 10 to 80, plain and by continuation in the horizon; the solve
+//! started at its own solution (the floor of any warm start); and one sensitivity `dz*/dalpha` of the cold
 //! solution at N = 10 (its linearization factorized, one solve), which
 //! should cost a small fraction of the solve (`racing/straight_n10_cold`).
 //!
