@@ -3,9 +3,10 @@
  * The PATH structs below are written from the documented C API layout
  * (Types.h / MCP_Interface.h / Output_Interface.h); no PATH header is used.
  *
- * usage: driver probe
- *        driver solve <optfile|-> <cold|star> <reps>
+ * usage: driver solve <optfile|-> <cold|star> <reps>
  *        driver evals <batches> <calls-per-batch>
+ * PATHBENCH_ECHO=1 copies PATH's log to stderr; PATHBENCH_TRACE=1 traces the
+ * callbacks; PATHBENCH_WARMUP_S sets the warm-up (default 1 s).
  * Prints one JSON object on stdout.
  */
 #include <stdio.h>
@@ -69,14 +70,12 @@ static const char *TERM[] = {"?", "Solved", "NoProgress", "MajorIterationLimit",
   "MinorIterationLimit", "TimeLimit", "UserInterrupt", "BoundError", "DomainError",
   "Infeasible", "Error", "Reduced", "LicenseError", "OK"};
 
-/* ---- output: swallow everything, keep a short tail for diagnostics ------- */
-static char out_tail[4096]; static size_t out_len; static long out_chars;
+/* ---- output: PATH's log is dropped (counted), or echoed on request ------- */
+static long out_chars; static int echo_on = -1;
 static void out_print(void *d, int mode, char *buf) {
-  (void)d; (void)mode; size_t l = strlen(buf); out_chars += (long)l;
-  if (getenv("PATHBENCH_ECHO")) fputs(buf, stderr);
-  if (l >= sizeof out_tail) { buf += l - (sizeof out_tail - 1); l = sizeof out_tail - 1; }
-  if (out_len + l >= sizeof out_tail) { memmove(out_tail, out_tail + (out_len + l) - (sizeof out_tail - 1), sizeof out_tail - 1 - l); out_len = sizeof out_tail - 1 - l; }
-  memcpy(out_tail + out_len, buf, l); out_len += l; out_tail[out_len] = 0;
+  (void)d; (void)mode; out_chars += (long)strlen(buf);
+  if (echo_on < 0) echo_on = getenv("PATHBENCH_ECHO") != NULL;
+  if (echo_on) fputs(buf, stderr);
 }
 static void out_flush(void *d, int mode) { (void)d; (void)mode; }
 
@@ -163,6 +162,7 @@ int main(int argc, char **argv) {
 
   if (!strcmp(argv[1], "evals")) {
     int batches = argc > 2 ? atoi(argv[2]) : 21, calls = argc > 3 ? atoi(argv[3]) : 2000;
+    if (batches < 1 || calls < 1) { fprintf(stderr, "batches and calls must be at least 1\n"); return 2; }
     double z[NVAR], f[NVAR], *tf = malloc(sizeof(double) * batches), *tj = malloc(sizeof(double) * batches),
            *tfj = malloc(sizeof(double) * batches), *tfpj = malloc(sizeof(double) * batches), sink = 0;
     memcpy(z, Z_COLD, sizeof z);
@@ -187,26 +187,9 @@ int main(int argc, char **argv) {
   const char *optfile = argc > 2 ? argv[2] : "-";
   if (strcmp(optfile, "-")) Options_Read(o, optfile);
 
-  if (!strcmp(argv[1], "probe")) {
-    /* Find the Information layout: fill the Boolean area with a sentinel and
-       see which bytes Path_Solve writes (used_start / used_basics). */
-    unsigned char buf[256]; memset(buf, 0, sizeof buf);
-    const char *variant = argc > 3 ? argv[3] : "int";
-    Information *I = (Information *)buf; I->generate_output = 0;
-    if (!strcmp(variant, "int")) I->use_start = 1;          /* Boolean = int: use_start at offset 96 */
-    else if (!strcmp(variant, "char")) buf[87] = 1;          /* Boolean = 1 byte: use_start at offset 87 */
-    z_start = (argc > 4 && !strcmp(argv[4], "star")) ? Z_STAR : Z_COLD;
-    MCP *m = MCP_Create(NVAR, NNZ); MCP_Jacobian_Structure_Constant(m, 1); MCP_Jacobian_Data_Contiguous(m, 1); MCP_SetInterface(m, &iface);
-    int t = Path_Solve(m, I);
-    printf("{\"term\":%d,\"sizeof_Information\":%zu,\"bytes_84_140\":\"", t, sizeof(Information));
-    for (int i = 84; i < 140; i++) printf("%02x%s", buf[i], (i - 83) % 4 ? "" : " ");
-    printf("\",\"major\":%d,\"minor\":%d,\"fevals\":%d,\"jevals\":%d,\"residual\":%g}\n", I->major_iterations, I->minor_iterations, I->function_evaluations, I->jacobian_evaluations, I->residual);
-    MCP_Destroy(m);
-    return 0;
-  }
-
   if (!strcmp(argv[1], "solve")) {
     const char *which = argc > 3 ? argv[3] : "cold"; int reps = argc > 4 ? atoi(argv[4]) : 21;
+    if (reps < 1) { fprintf(stderr, "reps must be at least 1\n"); return 2; }
     z_start = !strcmp(which, "star") ? Z_STAR : Z_COLD;
     /* warm-up, not in the statistics: at least one solve and at least WARMUP seconds of solves
        (from an idle CPU the first ~second runs ~35% slower on this VM: clock ramp-up) */
@@ -223,7 +206,9 @@ int main(int argc, char **argv) {
       last = R;
     }
     Information *I = &last.info;
-    printf("{\"start\":\"z_%s\",\"options_file\":\"%s\",\"license_check\":%d,\"path_version\":\"", which, optfile, lic);
+    printf("{\"start\":\"z_%s\",\"options_file\":\"", which);
+    json_escape(optfile);
+    printf("\",\"license_check\":%d,\"path_version\":\"", lic);
     json_escape(Path_Version());
     printf("\",\"termination_code\":%d,\"termination\":\"MCP_%s\",\"major_iterations\":%d,\"minor_iterations\":%d,"
            "\"crash_iterations\":%d,\"gradient_steps\":%d,\"restarts\":%d,"
@@ -238,8 +223,7 @@ int main(int argc, char **argv) {
            I->function_evaluations, I->jacobian_evaluations, last.nf, last.nj, last.njf,
            I->residual, last.natres, last.maxdz, I->used_start, n_warm, reps, same ? "true" : "false",
            median(ts, reps), tmin, tmax, median(tt, reps), I->total_time, I->basis_time, out_chars);
-    if (getenv("PATHBENCH_TAIL")) fprintf(stderr, "%s\n", out_tail);
-    (void)o;
+    Options_Destroy(o);
     return 0;
   }
   fprintf(stderr, "unknown mode %s\n", argv[1]);

@@ -12,8 +12,7 @@ verify.json (the matching evidence).
 import json, math, os, re, sys
 import casadi as ca
 
-LF = LR = 0.13
-DT, BETA_U, D_SAFE, N = 0.1, 0.1, 0.4, 10
+N = 10  # PATH's demo mode allows 300 variables: N = 10 only
 
 
 def num(s):
@@ -22,17 +21,18 @@ def num(s):
     return float(s)
 
 
-def f_cont(x, u):  # kinematic bicycle, straight track (curvature 0)
+def f_cont(x, u, lf, lr):  # kinematic bicycle, straight track (curvature 0)
     v, epsi = x[0], x[1]
-    beta = ca.atan(LR / (LF + LR) * ca.tan(u[1]))
-    return ca.vertcat(u[0], v / LR * ca.sin(beta), v * ca.cos(epsi + beta), v * ca.sin(epsi + beta),
+    beta = ca.atan(lr / (lf + lr) * ca.tan(u[1]))
+    return ca.vertcat(u[0], v / lr * ca.sin(beta), v * ca.cos(epsi + beta), v * ca.sin(epsi + beta),
                       v * ca.cos(epsi + beta), v * ca.sin(epsi + beta))
 
 
-def rk4(x, u):
-    k1 = f_cont(x, u); k2 = f_cont(x + DT / 2 * k1, u)
-    k3 = f_cont(x + DT / 2 * k2, u); k4 = f_cont(x + DT * k3, u)
-    return x + DT / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+def rk4(x, u, dt, lf, lr):
+    f = lambda y: f_cont(y, u, lf, lr)
+    k1 = f(x); k2 = f(x + dt / 2 * k1)
+    k3 = f(x + dt / 2 * k2); k4 = f(x + dt * k3)
+    return x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
 
 
 def main():
@@ -41,6 +41,7 @@ def main():
     names, n_all = d["names"], d["n"]
     lo = [num(v) for v in d["lower"]]; up = [num(v) for v in d["upper"]]
     assert d["horizon"] == N and len(names) == n_all
+    dt, beta_u, d_safe, lf, lr = (d[k] for k in ("dt", "beta_u", "d_safe", "l_f", "l_r"))
 
     zs = ca.SX.sym("z", n_all)  # all 302 components, file order
     X = [[[None] * 6 for _ in range(N + 1)] for _ in range(2)]
@@ -81,13 +82,13 @@ def main():
     vx = [[ca.vertcat(*X[i][k]) for k in range(N + 1)] for i in range(2)]
     vu = [[ca.vertcat(*U[i][k]) for k in range(N)] for i in range(2)]
     # gne: equality residual = lhs - rhs = x[k+1] - rk4(x[k], u[k]); shared g = dist^2 - d_safe^2 >= 0
-    h = [[vx[i][k + 1] - rk4(vx[i][k], vu[i][k]) for k in range(N)] for i in range(2)]
-    g = [(vx[0][k][4] - vx[1][k][4]) ** 2 + (vx[0][k][5] - vx[1][k][5]) ** 2 - D_SAFE ** 2 for k in range(1, N + 1)]
+    h = [[vx[i][k + 1] - rk4(vx[i][k], vu[i][k], dt, lf, lr) for k in range(N)] for i in range(2)]
+    g = [(vx[0][k][4] - vx[1][k][4]) ** 2 + (vx[0][k][5] - vx[1][k][5]) ** 2 - d_safe ** 2 for k in range(1, N + 1)]
     sig = ca.vertcat(*SIG)
     L = []
     for i in range(2):
         j = 1 - i
-        cost = -vx[i][N][2] + vx[j][N][2] + BETA_U / 2 * sum(ca.sumsqr(vu[i][k]) for k in range(N))
+        cost = -vx[i][N][2] + vx[j][N][2] + beta_u / 2 * sum(ca.sumsqr(vu[i][k]) for k in range(N))
         lag = cost + sum(ca.dot(ca.vertcat(*MU[i][k]), h[i][k]) for k in range(N)) - ca.dot(sig, ca.vertcat(*g))
         L.append(lag)
     rows = []
@@ -134,7 +135,7 @@ def main():
         zfull[r] = zf[q]
     for r in fixed:
         zfull[r] = lo[r]
-    zsub = ca.vertcat(*[zfull[r] if isinstance(zfull[r], float) else zfull[r] for r in range(n_all)])
+    zsub = ca.vertcat(*zfull)
     Fr = ca.substitute(ca.vertcat(*[F_all[r] for r in free]), zs, zsub)
     Jr = ca.jacobian(Fr, zf)
     Ffun = ca.Function("kktF", [zf], [Fr])
@@ -169,19 +170,15 @@ def main():
     ev["jacobian_vs_central_fd_max_err_at_z_cold"] = fd_err
 
     os.makedirs(out, exist_ok=True)
-    cwd = os.getcwd(); os.chdir(out)
-    try:
-        cg = ca.CodeGenerator("kkt.c", {"with_header": True, "casadi_int": "long long int"})
-        cg.add(Ffun); cg.add(Jfun); cg.add(FJfun)
-        cg.generate()
-    finally:
-        os.chdir(cwd)
+    cg = ca.CodeGenerator("kkt.c", {"with_header": True, "casadi_int": "long long int"})
+    cg.add(Ffun); cg.add(Jfun); cg.add(FJfun)
+    cg.generate(out + os.sep)
 
     def arr(ctype, name, vals, fmt):
         body = ",".join(fmt(v) for v in vals)
         return f"static const {ctype} {name}[{len(vals)}] = {{{body}}};\n"
 
-    def dbl(v, big=1e20):
+    def dbl(v):  # PATH reads |bounds| >= 1e20 as infinite
         if v == math.inf:
             return "1e20"
         if v == -math.inf:

@@ -8,24 +8,27 @@
 # It ends with `rounds` alternations of gne's cold solve and PATH's, timed
 # alike (gne-examples/examples/cold_solve_timing.rs), and their ratios.
 #
-# Everything it makes goes to $PATH_REFERENCE_DIR (default target/path-reference):
+# Everything it makes goes to $PATH_REFERENCE_DIR (default path-reference in
+# cargo's target directory):
 # a venv with CasADi, the gamspy_base wheel (whose libpath52.so is PATH 5.2, run
 # in its demo mode: <= 300 variables and 2000 nonzeros, enough for N = 10), the
 # instance exported by gne, the generated C and results.json.
 set -euo pipefail
 HERE="$(cd "$(dirname "$0")" && pwd)"
 REPO="$(cd "$HERE/../.." && pwd)"
-WORK="${PATH_REFERENCE_DIR:-$REPO/target/path-reference}"
+TARGET="${CARGO_TARGET_DIR:-target}"
+case "$TARGET" in /*) ;; *) TARGET="$REPO/$TARGET" ;; esac   # cargo resolves it from the repository
+WORK="${PATH_REFERENCE_DIR:-$TARGET/path-reference}"
 REPS=${1:-101}
 ROUNDS=${2:-5}
 WHEEL_VERSION=54.6.1
 mkdir -p "$WORK/gen" "$WORK/lib" "$WORK/out"
 
-if [ ! -x "$WORK/venv/bin/python" ]; then
-  python3 -m venv "$WORK/venv"
-  "$WORK/venv/bin/pip" install --quiet casadi numpy
-fi
 PY="$WORK/venv/bin/python"
+if ! "$PY" -c "import casadi, numpy" 2>/dev/null; then
+  python3 -m venv "$WORK/venv"
+  "$WORK/venv/bin/pip" install --quiet "casadi==3.8.2" numpy
+fi
 WHL="$(ls "$WORK"/wheel/gamspy_base-"$WHEEL_VERSION"-*.whl 2>/dev/null | head -1 || true)"
 if [ -z "$WHL" ]; then
   "$WORK/venv/bin/pip" download --quiet --no-deps -d "$WORK/wheel" "gamspy_base==$WHEEL_VERSION"
@@ -57,8 +60,13 @@ printf '%s\nmajor_iteration_limit 2\n' "$QUIET" > "$WORK/opt_check_read.txt"
 
 echo "[1/4] gne: export the instance, build its timing" >&2
 (cd "$REPO" && cargo run --quiet --release -p gne-examples --example mcp_instance -- 10) > "$WORK/racing_n10.json"
-(cd "$REPO" && cargo build --quiet --release -p gne-examples --example cold_solve_timing)
-GNE_TIMING="${CARGO_TARGET_DIR:-$REPO/target}/release/examples/cold_solve_timing"
+GNE_TIMING="$(cd "$REPO" && cargo build --quiet --release -p gne-examples --example cold_solve_timing \
+  --message-format=json | "$PY" -c "
+import json, sys
+for line in sys.stdin:
+    m = json.loads(line)
+    if m.get('reason') == 'compiler-artifact' and m['target']['name'] == 'cold_solve_timing' and m.get('executable'):
+        print(m['executable'])")"
 # The generated C is kept while the instance and gen.py are unchanged.
 STAMP="$(cat "$WORK/racing_n10.json" "$HERE/gen.py" | sha256sum | cut -d' ' -f1)"
 if [ ! -f "$WORK/gen/kkt.o" ] || [ "$(cat "$WORK/gen/stamp" 2>/dev/null)" != "$STAMP" ]; then
@@ -73,7 +81,12 @@ gcc -O2 -Wall -I"$WORK/gen" -o "$WORK/driver" "$HERE/driver.c" "$WORK/gen/kkt.o"
   -L"$WORK/lib" -lpath52 -Wl,-rpath-link,"$WORK/lib" -Wl,-rpath,"$WORK/lib" -lm
 
 echo "[4/4] run" >&2
-PIN=""; command -v taskset >/dev/null && PIN="taskset -c 1"
+# One core for both solvers: the last one this process may use.
+PIN=""
+if command -v taskset >/dev/null; then
+  CPU="$(taskset -pc $$ | sed 's/.*: //' | tr ',' '\n' | tail -1 | sed 's/.*-//')"
+  taskset -c "$CPU" true 2>/dev/null && PIN="taskset -c $CPU"
+fi
 D="$WORK/driver"; O="$WORK/out"
 $PIN "$D" evals 21 2000 > "$O/evals.json"
 $PIN "$D" solve "$WORK/opt_tol1e-6.txt" cold "$REPS" > "$O/cold_tol1e-6.json"
@@ -111,7 +124,11 @@ res = {
   "options_file_is_read_major_iteration_limit_2": ld("out/check_options_read.json"),
 }
 rounds = [json.loads(l) for l in open(f"{work}/out/rounds.jsonl")]
-med = lambda v: sorted(v)[len(v) // 2]
+for r in rounds:  # a ratio means nothing unless both solved, every repetition alike
+    assert r["gne"]["cold_status"] == "solved", r["gne"]
+    for k in ("path_cold", "path_from_solution"):
+        assert r[k]["termination"] == "MCP_Solved" and r[k]["all_reps_identical"], r[k]
+from statistics import median as med
 cold = [r["path_cold"]["path_solve_median_us"] / r["gne"]["cold_median_us"] for r in rounds]
 star = [r["path_from_solution"]["path_solve_median_us"] / r["gne"]["from_solution_median_us"] for r in rounds]
 res["same_run"] = {

@@ -148,8 +148,8 @@ fn dx_dalpha(c: &mut Criterion) {
 }
 
 /// The floor of any warm start: the solve started at its own solution
-/// (one evaluation of `F` and the convergence test), the figure that PATH's
-/// solve from the solution is (`bench/path-reference`).
+/// (one evaluation of `F` and the convergence test); compare with PATH's
+/// solve from the solution (`bench/path-reference`).
 fn from_solution(c: &mut Criterion) {
     let (mut solver, weights, rollout) = instance(10);
     let solution = solver

@@ -6,6 +6,7 @@
 //! and `racing/straight_n10_from_solution` measure the same solves.
 //!
 //! `cargo run --release -p gne-examples --example cold_solve_timing -- [reps]`
+//! (default 101)
 
 use std::time::{Duration, Instant};
 
@@ -16,7 +17,7 @@ use gne_examples::racing::sweep::qualitative_initial_states;
 use gne_examples::track::Track;
 
 fn main() -> Result<(), gne_core::game::GameError> {
-    let reps: usize = std::env::args().nth(1).map_or(201, |a| a.parse().unwrap());
+    let reps: usize = std::env::args().nth(1).map_or(101, |a| a.parse().unwrap());
     let track = Track::straight();
     let init = qualitative_initial_states(&track);
     let mut solver = GameSolver::new(RacingGame::new(track, init, [2.85, 3.0], 10));
@@ -59,5 +60,11 @@ fn median_us(
         times.push(t.elapsed().as_secs_f64() * 1e6);
     }
     times.sort_by(f64::total_cmp);
-    Ok((times[times.len() / 2], last))
+    let mid = times.len() / 2;
+    let median = if times.len() % 2 == 1 {
+        times[mid]
+    } else {
+        (times[mid - 1] + times[mid]) / 2.0
+    };
+    Ok((median, last))
 }

@@ -42,6 +42,8 @@ fn main() {
     sys.residual(&zs, &mut fs);
     let out = serde_json::json!({
         "horizon": n, "n": sys.dim(), "nnz": sys.pattern().nnz(),
+        "dt": game.dt, "beta_u": game.beta_u, "d_safe": game.d_safe,
+        "l_f": gne_examples::bicycle::L_F, "l_r": gne_examples::bicycle::L_R,
         "init": init, "v_max": [2.85, 3.0], "half_width": game.half_width,
         "accel_limit": game.accel_limit, "steer_limit": game.steer_limit,
         "names": names, "lower": with_infinities(&lower), "upper": with_infinities(&upper),
